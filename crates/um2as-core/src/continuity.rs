@@ -1,0 +1,161 @@
+//! Choosing, frame by frame, the angle set that keeps each series continuous (thesis §3.4),
+//! exact at gimbal lock.
+//!
+//! Every rotation has two angle sets (and each angle is defined modulo 2π). The [`Tracker`]
+//! keeps the set nearest the previous frame, and shifts each angle by whole turns to the value
+//! nearest the previous one, so θ may run past ±90° and φ, ψ past ±180° without jumps.
+//!
+//! At gimbal lock only the sum (or difference) of the first and third angles is defined. The
+//! thesis extrapolated both linearly (eq. 3.23), which need not reproduce the measured
+//! rotation. Here the first and third angles are split so that they are as close as possible to
+//! their linear extrapolation *and* reproduce the rotation exactly, and the frame is flagged.
+
+use crate::dofs::Dofs;
+use crate::euler::{EulerAngles, Sequence, wrap};
+use nalgebra::Matrix3;
+use std::f64::consts::{PI, TAU};
+
+/// Frames closer than this to gimbal lock are flagged as [`Tracked::near_lock`]: there, an
+/// error of δ in the rotation becomes an error of about δ / sin(5°) ≈ 11·δ in φ and ψ.
+pub const NEAR_LOCK_RAD: f64 = 5.0 * PI / 180.0;
+
+/// One frame's result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracked {
+    /// The chosen angles (radians); unselected rotations are NaN.
+    pub angles: EulerAngles,
+    /// The rotation was at gimbal lock; φ and ψ were split for continuity.
+    pub gimbal_lock: bool,
+    /// The middle angle is within [`NEAR_LOCK_RAD`] of gimbal lock.
+    pub near_lock: bool,
+}
+
+/// Follows one joint's angles through a series of rotations.
+#[derive(Clone, Debug)]
+pub struct Tracker {
+    sequence: Sequence,
+    dofs: Dofs,
+    prev: Option<[f64; 3]>,
+    prev2: Option<[f64; 3]>,
+}
+
+impl Tracker {
+    /// A tracker for `sequence` computing the rotations in `dofs`.
+    ///
+    /// # Errors
+    /// When `dofs` cannot be computed for `sequence` (see [`Dofs::validate`]).
+    pub fn new(sequence: Sequence, dofs: Dofs) -> Result<Self, crate::dofs::DofsError> {
+        dofs.validate(sequence)?;
+        Ok(Self { sequence, dofs, prev: None, prev2: None })
+    }
+
+    /// Marks a gap (a frame without a rotation): continuity is kept with the last valid frame,
+    /// but no extrapolation is made across the gap.
+    pub fn gap(&mut self) {
+        self.prev2 = None;
+    }
+
+    /// The angles of the next frame's rotation.
+    ///
+    /// ```
+    /// use um2as_core::continuity::Tracker;
+    /// use um2as_core::dofs::Dofs;
+    /// use um2as_core::euler::{EulerAngles, Sequence};
+    /// let mut t = Tracker::new(Sequence::ZXY, Dofs::ALL).unwrap();
+    /// let mut last = 0.0;
+    /// for k in 0..40 {
+    ///     let theta = (-2.0 - 5.0 * k as f64).to_radians(); // runs past -90° and -180°
+    ///     let r = Sequence::ZXY.matrix(EulerAngles::new(0.3, theta, -0.2));
+    ///     last = t.next(&r).angles.theta;
+    /// }
+    /// assert!((last.to_degrees() + 197.0).abs() < 1e-9);
+    /// ```
+    pub fn next(&mut self, r: &Matrix3<f64>) -> Tracked {
+        if self.dofs.count() < 3 {
+            return self.next_reduced(r);
+        }
+        let seq = self.sequence;
+        let d = seq.solutions(r);
+        let prediction = self.prediction();
+        let (angles, lock) = match (self.prev, d.gimbal_lock) {
+            (None, false) => (d.first.to_array(), false),
+            (Some(prev), false) => {
+                let one = unwrap_all(d.first.to_array(), prev);
+                let two = unwrap_all(d.second.to_array(), prev);
+                let pick = if distance(one, prev) <= distance(two, prev) { one } else { two };
+                (pick, false)
+            }
+            (_, true) => (self.split_at_lock(r, d.first.theta, prediction), true),
+        };
+        let near_lock = if seq.is_proper_euler() {
+            angles[1].sin().abs() < NEAR_LOCK_RAD.sin()
+        } else {
+            angles[1].cos().abs() < NEAR_LOCK_RAD.sin()
+        };
+        self.push(angles);
+        Tracked { angles: EulerAngles::from_array(angles), gimbal_lock: lock, near_lock }
+    }
+
+    fn next_reduced(&mut self, r: &Matrix3<f64>) -> Tracked {
+        let mut a = self.dofs.reduced_angles(self.sequence, r);
+        if let Some(prev) = self.prev {
+            for n in 0..3 {
+                if a[n].is_finite() {
+                    a[n] = unwrap(a[n], prev[n]);
+                }
+            }
+        }
+        self.push(a);
+        Tracked { angles: EulerAngles::from_array(a), gimbal_lock: false, near_lock: false }
+    }
+
+    fn push(&mut self, a: [f64; 3]) {
+        self.prev2 = self.prev;
+        self.prev = Some(a);
+    }
+
+    /// Linear extrapolation from the last two frames (eq. 3.23), else the last frame.
+    fn prediction(&self) -> Option<[f64; 3]> {
+        match (self.prev, self.prev2) {
+            (Some(p1), Some(p2)) => Some([0, 1, 2].map(|n| 2.0 * p1[n] - p2[n])),
+            (Some(p1), None) => Some(p1),
+            _ => None,
+        }
+    }
+
+    /// At lock: the first angle nearest its prediction such that, with the third angle solved
+    /// exactly, both stay as close as possible to their predictions.
+    fn split_at_lock(&self, r: &Matrix3<f64>, theta: f64, pred: Option<[f64; 3]>) -> [f64; 3] {
+        let seq = self.sequence;
+        let theta = match self.prev {
+            Some(p) => unwrap(theta, p[1]),
+            None => theta,
+        };
+        let Some(pred) = pred else {
+            return [0.0, theta, seq.third_given(r, 0.0, theta)];
+        };
+        let a0 = pred[0];
+        let c0 = unwrap(seq.third_given(r, a0, theta), pred[2]);
+        // At lock, c(a + Δ) = c(a) + k·Δ with k = ±1, depending on the sequence and the sign
+        // of the lock: measure it.
+        let k = (wrap(seq.third_given(r, a0 + 0.5, theta) - seq.third_given(r, a0, theta)))
+            .signum();
+        let delta = -k * (c0 - pred[2]) / 2.0;
+        let a = a0 + delta;
+        let c = unwrap(seq.third_given(r, a, theta), pred[2]);
+        [a, theta, c]
+    }
+}
+
+/// `a` shifted by whole turns to the value nearest `reference`.
+pub fn unwrap(a: f64, reference: f64) -> f64 {
+    a + TAU * ((reference - a) / TAU).round()
+}
+
+fn unwrap_all(a: [f64; 3], reference: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|n| unwrap(a[n], reference[n]))
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|n| (a[n] - b[n]).powi(2)).sum()
+}

@@ -1,0 +1,299 @@
+//! Cardan/Euler angles: the twelve intrinsic sequences, both solutions of every decomposition,
+//! and the composition back to a rotation matrix.
+//!
+//! All sequences are *intrinsic* (rotating axes) and *active*, right-handed:
+//! `proximal_from_distal = R_a(first) · R_b(second) · R_c(third)` for the sequence `a-b′-c″`.
+//! The thesis's default is [`Sequence::ZXY`]: `Rz(φ)·Rx(θ)·Ry(ψ)`, whose transpose is the
+//! passive matrix of eq. 2.15 (see the crate's Conventions).
+//!
+//! Decomposition of one matrix gives two solutions ([`Sequence::solutions`]); choosing between
+//! them over a time series is done by [`crate::continuity::Tracker`].
+
+use nalgebra::Matrix3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A coordinate axis of a right-handed frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Axis {
+    /// The first axis (antero-posterior in a segment frame, anterior positive).
+    X,
+    /// The second axis (along the segment, towards its proximal end).
+    Y,
+    /// The third axis, `z = x × y` (to the subject's right in the standing pose).
+    Z,
+}
+
+impl Axis {
+    /// Index of the axis in a vector or matrix: 0, 1 or 2.
+    pub const fn index(self) -> usize {
+        match self {
+            Self::X => 0,
+            Self::Y => 1,
+            Self::Z => 2,
+        }
+    }
+
+    /// The axis with index 0, 1 or 2; `None` for any other index.
+    pub const fn from_index(i: usize) -> Option<Self> {
+        match i {
+            0 => Some(Self::X),
+            1 => Some(Self::Y),
+            2 => Some(Self::Z),
+            _ => None,
+        }
+    }
+
+    /// Lower-case letter of the axis.
+    pub const fn letter(self) -> char {
+        match self {
+            Self::X => 'x',
+            Self::Y => 'y',
+            Self::Z => 'z',
+        }
+    }
+}
+
+/// The active rotation by `angle` radians about `axis` (right-hand rule).
+///
+/// ```
+/// use um2as_core::euler::{rotation_about, Axis};
+/// let r = rotation_about(Axis::Z, std::f64::consts::FRAC_PI_2);
+/// let x = nalgebra::Vector3::x();
+/// assert!((r * x - nalgebra::Vector3::y()).norm() < 1e-15);
+/// ```
+pub fn rotation_about(axis: Axis, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    match axis {
+        Axis::X => Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        Axis::Y => Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        Axis::Z => Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+    }
+}
+
+/// One of the twelve intrinsic rotation sequences `a-b′-c″`.
+///
+/// Six are Cardan (Tait–Bryan: three different axes), six are proper Euler (first axis = third).
+/// [`Sequence::ZXY`] is the thesis's z-x′-y″ and the default.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[allow(clippy::upper_case_acronyms)] // the names are the axis letters, as written in the literature
+pub enum Sequence {
+    /// z-x′-y″, the thesis's sequence (φ about z, θ about x′, ψ about y″).
+    #[default]
+    ZXY,
+    /// x-y′-z″.
+    XYZ,
+    /// x-z′-y″.
+    XZY,
+    /// y-x′-z″.
+    YXZ,
+    /// y-z′-x″.
+    YZX,
+    /// z-y′-x″.
+    ZYX,
+    /// x-y′-x″.
+    XYX,
+    /// x-z′-x″.
+    XZX,
+    /// y-x′-y″ (ISB shoulder, Wu et al. 2005).
+    YXY,
+    /// y-z′-y″.
+    YZY,
+    /// z-x′-z″.
+    ZXZ,
+    /// z-y′-z″.
+    ZYZ,
+}
+
+impl Sequence {
+    /// All twelve sequences.
+    pub const ALL: [Self; 12] = [
+        Self::ZXY,
+        Self::XYZ,
+        Self::XZY,
+        Self::YXZ,
+        Self::YZX,
+        Self::ZYX,
+        Self::XYX,
+        Self::XZX,
+        Self::YXY,
+        Self::YZY,
+        Self::ZXZ,
+        Self::ZYZ,
+    ];
+
+    /// The three axes, in order of application (first is the proximal, fixed axis).
+    pub const fn axes(self) -> [Axis; 3] {
+        use Axis::{X, Y, Z};
+        match self {
+            Self::ZXY => [Z, X, Y],
+            Self::XYZ => [X, Y, Z],
+            Self::XZY => [X, Z, Y],
+            Self::YXZ => [Y, X, Z],
+            Self::YZX => [Y, Z, X],
+            Self::ZYX => [Z, Y, X],
+            Self::XYX => [X, Y, X],
+            Self::XZX => [X, Z, X],
+            Self::YXY => [Y, X, Y],
+            Self::YZY => [Y, Z, Y],
+            Self::ZXZ => [Z, X, Z],
+            Self::ZYZ => [Z, Y, Z],
+        }
+    }
+
+    /// True for proper Euler sequences (first axis equals the third).
+    pub const fn is_proper_euler(self) -> bool {
+        let [a, _, c] = self.axes();
+        a as u8 == c as u8
+    }
+
+    /// The name as three upper-case letters, e.g. `"ZXY"`.
+    pub fn name(self) -> String {
+        self.axes().iter().map(|a| a.letter().to_ascii_uppercase()).collect()
+    }
+
+    /// Parses three axis letters (case-insensitive: all sequences here are intrinsic).
+    pub fn parse(s: &str) -> Option<Self> {
+        let up = s.trim().to_ascii_uppercase();
+        Self::ALL.into_iter().find(|q| q.name() == up)
+    }
+
+    /// The rotation `R_a(first) · R_b(second) · R_c(third)`.
+    ///
+    /// ```
+    /// use um2as_core::euler::{EulerAngles, Sequence};
+    /// let r = Sequence::ZXY.matrix(EulerAngles::from_degrees(10.0, 20.0, 30.0));
+    /// assert!((r.determinant() - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn matrix(self, angles: EulerAngles) -> Matrix3<f64> {
+        let [a, b, c] = self.axes();
+        rotation_about(a, angles.phi) * rotation_about(b, angles.theta) * rotation_about(c, angles.psi)
+    }
+
+    /// Axis indices (i, j, k) and parity sign of the permutation: for Cardan sequences `k` is the
+    /// third axis; for proper Euler sequences it is the axis not used.
+    fn frame(self) -> (usize, usize, usize, f64) {
+        let [a, b, _] = self.axes();
+        let (i, j) = (a.index(), b.index());
+        let parity = if j == (i + 1) % 3 { 1.0 } else { -1.0 };
+        (i, j, 3 - i - j, parity)
+    }
+
+    /// Both angle sets that reproduce `r` (a proper rotation matrix), first with the middle angle
+    /// in the principal range (`[-π/2, π/2]` for Cardan, `[0, π]` for proper Euler), and whether
+    /// `r` is at gimbal lock, where the first and third angles are not separable.
+    ///
+    /// At gimbal lock the first angle of both solutions is set to 0 and the third carries the
+    /// whole rotation; [`crate::continuity::Tracker`] re-splits it for continuity.
+    pub fn solutions(self, r: &Matrix3<f64>) -> Decomposition {
+        let (i, j, k, s) = self.frame();
+        if self.is_proper_euler() {
+            let cb = r[(i, i)].clamp(-1.0, 1.0);
+            let sb = (r[(j, i)].powi(2) + r[(k, i)].powi(2)).sqrt();
+            let b = sb.atan2(cb);
+            if sb < LOCK_SIN {
+                let c = self.third_given(r, 0.0, b);
+                let a = EulerAngles::new(0.0, b, c);
+                return Decomposition { first: a, second: a, gimbal_lock: true };
+            }
+            let a = r[(j, i)].atan2(-s * r[(k, i)]);
+            let c = r[(i, j)].atan2(s * r[(i, k)]);
+            let one = EulerAngles::new(a, b, c);
+            let two = EulerAngles::new(wrap(a + PI), -b, wrap(c + PI));
+            Decomposition { first: one, second: two, gimbal_lock: false }
+        } else {
+            let sb = (s * r[(i, k)]).clamp(-1.0, 1.0);
+            let cb = (r[(i, i)].powi(2) + r[(i, j)].powi(2)).sqrt();
+            let b = sb.atan2(cb);
+            if cb < LOCK_SIN {
+                let c = self.third_given(r, 0.0, b);
+                let a = EulerAngles::new(0.0, b, c);
+                return Decomposition { first: a, second: a, gimbal_lock: true };
+            }
+            let a = (-s * r[(j, k)]).atan2(r[(k, k)]);
+            let c = (-s * r[(i, j)]).atan2(r[(i, i)]);
+            let one = EulerAngles::new(a, b, c);
+            let second_b = if b >= 0.0 { PI - b } else { -PI - b };
+            let two = EulerAngles::new(wrap(a + PI), second_b, wrap(c + PI));
+            Decomposition { first: one, second: two, gimbal_lock: false }
+        }
+    }
+
+    /// The third angle that, with the given first and second, best reproduces `r`: the angle of
+    /// `(R_a(first)·R_b(second))ᵀ · r` about the third axis. Exact where `r` is reachable with
+    /// those two angles, as at gimbal lock for any first angle.
+    pub fn third_given(self, r: &Matrix3<f64>, first: f64, second: f64) -> f64 {
+        let [a, b, c] = self.axes();
+        let m = (rotation_about(a, first) * rotation_about(b, second)).transpose() * r;
+        angle_about(&m, c)
+    }
+}
+
+/// `|cos θ|` (Cardan) or `|sin θ|` (proper Euler) below which a matrix is treated as exactly at
+/// gimbal lock: the first and third angles are then split by continuity. At this size the
+/// individual angles are no longer determined by the matrix to better than about 1e-10 rad.
+pub const LOCK_SIN: f64 = 1e-10;
+
+/// The least-squares angle of rotation about `axis` that best fits `m` (Frobenius norm):
+/// exact when `m` is a rotation about that axis.
+pub fn angle_about(m: &Matrix3<f64>, axis: Axis) -> f64 {
+    let p = axis.index();
+    let (q, r) = ((p + 1) % 3, (p + 2) % 3);
+    (m[(r, q)] - m[(q, r)]).atan2(m[(q, q)] + m[(r, r)])
+}
+
+/// Wraps an angle into `(-π, π]`.
+pub fn wrap(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w <= -PI { w + 2.0 * PI } else { w }
+}
+
+/// The two solutions of one decomposition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Decomposition {
+    /// The solution with the middle angle in the principal range.
+    pub first: EulerAngles,
+    /// The other solution (middle angle outside the principal range).
+    pub second: EulerAngles,
+    /// The matrix is at gimbal lock: only the sum or difference of first and third is defined.
+    pub gimbal_lock: bool,
+}
+
+/// Three angles of a sequence, in radians: `phi` about the first axis, `theta` about the second,
+/// `psi` about the third (the thesis's φ, θ, ψ for z-x′-y″).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct EulerAngles {
+    /// First rotation, radians.
+    pub phi: f64,
+    /// Second rotation, radians.
+    pub theta: f64,
+    /// Third rotation, radians.
+    pub psi: f64,
+}
+
+impl EulerAngles {
+    /// Angles in radians.
+    pub const fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        Self { phi, theta, psi }
+    }
+
+    /// Angles given in degrees.
+    pub fn from_degrees(phi: f64, theta: f64, psi: f64) -> Self {
+        Self::new(phi.to_radians(), theta.to_radians(), psi.to_radians())
+    }
+
+    /// The angles in degrees, `[phi, theta, psi]`.
+    pub fn to_degrees(self) -> [f64; 3] {
+        [self.phi.to_degrees(), self.theta.to_degrees(), self.psi.to_degrees()]
+    }
+
+    /// The angles as an array, radians.
+    pub const fn to_array(self) -> [f64; 3] {
+        [self.phi, self.theta, self.psi]
+    }
+
+    /// From an array, radians.
+    pub const fn from_array(a: [f64; 3]) -> Self {
+        Self::new(a[0], a[1], a[2])
+    }
+}

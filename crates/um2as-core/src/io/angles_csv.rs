@@ -1,0 +1,1 @@
+//! angles_csv (in progress).

@@ -1,0 +1,1 @@
+//! trc (in progress).

@@ -1,0 +1,171 @@
+//! A trial: marker trajectories sampled at a fixed rate.
+
+use crate::units::LengthUnit;
+
+/// Marker trajectories: `frames × markers × (x, y, z)` in one flat, frame-major array, in the
+/// lab frame, in [`Trial::unit`]. A missing (occluded, unlabelled) marker is NaN in all three
+/// coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trial {
+    labels: Vec<String>,
+    rate_hz: f64,
+    unit: LengthUnit,
+    first_frame: u32,
+    positions: Vec<f64>,
+}
+
+/// Why a trial could not be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TrialError {
+    /// The sample rate is not a positive finite number.
+    #[error("sample rate must be positive and finite, got {0}")]
+    BadRate(f64),
+    /// The positions are not `frames × markers × 3` long.
+    #[error("{len} coordinates is not a whole number of frames of {markers} markers × 3")]
+    BadLength {
+        /// Number of coordinates given.
+        len: usize,
+        /// Number of markers.
+        markers: usize,
+    },
+    /// Two markers have the same label.
+    #[error("marker label '{0}' appears twice")]
+    DuplicateLabel(String),
+    /// A trial needs at least one marker.
+    #[error("a trial needs at least one marker")]
+    NoMarkers,
+}
+
+impl Trial {
+    /// A trial from labels, rate, unit and frame-major positions.
+    ///
+    /// # Errors
+    /// [`TrialError`] for a bad rate, a length that is not `frames × markers × 3`, duplicate
+    /// labels or no markers.
+    pub fn new(
+        labels: Vec<String>,
+        rate_hz: f64,
+        unit: LengthUnit,
+        positions: Vec<f64>,
+    ) -> Result<Self, TrialError> {
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(TrialError::BadRate(rate_hz));
+        }
+        if labels.is_empty() {
+            return Err(TrialError::NoMarkers);
+        }
+        if positions.len() % (3 * labels.len()) != 0 {
+            return Err(TrialError::BadLength { len: positions.len(), markers: labels.len() });
+        }
+        let mut sorted: Vec<&String> = labels.iter().collect();
+        sorted.sort();
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(TrialError::DuplicateLabel(w[0].clone()));
+        }
+        Ok(Self { labels, rate_hz, unit, first_frame: 1, positions })
+    }
+
+    /// The same trial with another number for its first frame (C3D files may start at any).
+    pub fn with_first_frame(mut self, first_frame: u32) -> Self {
+        self.first_frame = first_frame;
+        self
+    }
+
+    /// Marker labels, in column order.
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// Sample rate, Hz.
+    pub fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    /// Unit of the positions.
+    pub fn unit(&self) -> LengthUnit {
+        self.unit
+    }
+
+    /// Number of the first frame as the source numbered it (1 unless the file said otherwise).
+    pub fn first_frame(&self) -> u32 {
+        self.first_frame
+    }
+
+    /// Number of markers.
+    pub fn markers(&self) -> usize {
+        self.labels.len()
+    }
+
+    /// Number of frames.
+    pub fn frames(&self) -> usize {
+        self.positions.len() / (3 * self.labels.len())
+    }
+
+    /// All positions, frame-major.
+    pub fn positions(&self) -> &[f64] {
+        &self.positions
+    }
+
+    /// The positions of one frame, `[marker][x, y, z]`.
+    pub fn frame(&self, frame: usize) -> &[f64] {
+        let n = 3 * self.labels.len();
+        &self.positions[frame * n..(frame + 1) * n]
+    }
+
+    /// One marker's position in one frame (NaN when missing).
+    pub fn position(&self, frame: usize, marker: usize) -> [f64; 3] {
+        let f = self.frame(frame);
+        [f[3 * marker], f[3 * marker + 1], f[3 * marker + 2]]
+    }
+
+    /// Column index of a marker label.
+    pub fn index_of(&self, label: &str) -> Option<usize> {
+        self.labels.iter().position(|l| l == label)
+    }
+
+    /// Time of a frame (0-based index) in seconds from the first frame.
+    pub fn time(&self, frame: usize) -> f64 {
+        frame as f64 / self.rate_hz
+    }
+
+    /// Number of frames in which the marker is missing.
+    pub fn missing_frames(&self, marker: usize) -> usize {
+        (0..self.frames()).filter(|&f| self.position(f, marker)[0].is_nan()).count()
+    }
+
+    /// Number of gaps (runs of missing frames) of a marker.
+    pub fn gaps(&self, marker: usize) -> usize {
+        let mut gaps = 0;
+        let mut inside = false;
+        for f in 0..self.frames() {
+            let missing = self.position(f, marker)[0].is_nan();
+            if missing && !inside {
+                gaps += 1;
+            }
+            inside = missing;
+        }
+        gaps
+    }
+
+    /// The trial with its positions in `unit`.
+    ///
+    /// ```
+    /// use um2as_core::{trial::Trial, units::LengthUnit};
+    /// let t = Trial::new(vec!["a".into()], 100.0, LengthUnit::Metre, vec![1.0, 2.0, 3.0]).unwrap();
+    /// assert_eq!(t.converted_to(LengthUnit::Millimetre).position(0, 0), [1000.0, 2000.0, 3000.0]);
+    /// ```
+    pub fn converted_to(&self, unit: LengthUnit) -> Self {
+        let k = self.unit.factor_to(unit);
+        let mut out = self.clone();
+        if k != 1.0 {
+            out.positions.iter_mut().for_each(|p| *p *= k);
+        }
+        out.unit = unit;
+        out
+    }
+
+    /// Takes the positions out of the trial.
+    pub fn into_positions(self) -> Vec<f64> {
+        self.positions
+    }
+}
