@@ -10,7 +10,7 @@
 //! | step | module | main items |
 //! |---|---|---|
 //! | 2-D control points → camera | [`dlt`] | [`dlt::calibrate`], [`dlt::Camera`] |
-//! | 2-D views → 3-D markers | [`triangulate`] | [`triangulate::triangulate`] |
+//! | 2-D views → 3-D markers | [`triangulate`], [`reconstruct`] | [`triangulate::triangulate`], [`reconstruct::reconstruct`] |
 //! | markers → segment frame | [`frame`] | [`frame::FrameDefinition`], [`frame::ResolvedFrame::build`] |
 //! | which segments, which joints | [`model`] | [`model::BodyModel`], [`model::builtin`] |
 //! | rotation ↔ angles | [`euler`], [`dofs`], [`continuity`] | [`euler::Sequence`], [`continuity::Tracker`] |
@@ -114,6 +114,7 @@ pub mod euler;
 pub mod frame;
 pub mod io;
 pub mod model;
+pub mod reconstruct;
 pub mod triangulate;
 pub mod trial;
 pub mod units;

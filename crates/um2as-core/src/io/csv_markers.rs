@@ -1,1 +1,285 @@
-//! csv_markers (in progress).
+//! Marker trajectories as CSV, for spreadsheets, pandas and R: read and write.
+//!
+//! One header row, then one row per frame, comma-separated, no comment lines:
+//!
+//! ```text
+//! frame,time,RASI_x_mm,RASI_y_mm,RASI_z_mm,LASI_x_mm,LASI_y_mm,LASI_z_mm
+//! 1,0,12.5,1040,-3.25,101.25,1002,-7
+//! 2,0.01,12.625,1040.5,-3.5,,,
+//! ```
+//!
+//! * Column 1 is `frame`, the frame number: consecutive, the first row's gives
+//!   [`Trial::first_frame`].
+//! * Column 2 is `time`, in seconds from the first frame.
+//! * Then three columns per marker, in order: `<label>_x_<unit>`, `<label>_y_<unit>`,
+//!   `<label>_z_<unit>`, with one unit, `mm` or `m`, for the whole file. Reading also accepts
+//!   `<label>.x` for `<label>_x`, upper-case axis letters, header fields in double quotes, and
+//!   columns without the unit suffix when the unit is given ([`ReadOptions::unit`]).
+//! * A missing marker is empty fields (pandas reads them as NaN, spreadsheets as blanks);
+//!   `NaN` reads as missing too. A marker with any coordinate missing is read as missing in all
+//!   three, the [`Trial`] convention.
+//! * Numbers are written as the shortest decimal that reads back to the same `f64`.
+//!
+//! **Why this layout.** Spreadsheets and `pandas.read_csv` take a plain table without
+//! arguments, but stumble on comment or metadata lines above the header. So the metadata rides
+//! in the table itself: the unit in every coordinate's column name, where it stays attached to
+//! the numbers when columns are selected or copied (`df["RASI_x_mm"]`), and the sample rate in
+//! the `time` column. Reading derives the rate from the times
+//! ([`super::text::rate_from_times`]): the rate of a file [`write`] made is recovered to the last
+//! bit when it is the shortest decimal for those times (100, 120, 59.94, …), and times
+//! rounded by another tool still give their rate. A file of fewer than two frames has no rate in
+//! it: give [`ReadOptions::rate_hz`], which also overrides the times.
+//!
+//! ```
+//! use um2as_core::io::csv_markers::{self, ReadOptions};
+//! use um2as_core::{trial::Trial, units::LengthUnit};
+//! let xyz = vec![12.5, 1040.0, -3.25, f64::NAN, f64::NAN, f64::NAN];
+//! let trial = Trial::new(vec!["RASI".into()], 100.0, LengthUnit::Millimetre, xyz).unwrap();
+//! let mut out = Vec::new();
+//! csv_markers::write(&trial, &mut out).unwrap();
+//! assert_eq!(String::from_utf8(out.clone()).unwrap(),
+//!     "frame,time,RASI_x_mm,RASI_y_mm,RASI_z_mm\n1,0,12.5,1040,-3.25\n2,0.01,,,\n");
+//! assert_eq!(csv_markers::parse(&out, &ReadOptions::default()).unwrap(), trial);
+//! ```
+
+use super::text::{
+    Fields, FrameNumbers, RateError, TextError, TextErrorKind, infinite, lines, push_number,
+    push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
+};
+use crate::trial::{Trial, TrialError};
+use crate::units::LengthUnit;
+use std::io::{Read, Write};
+
+/// What the file itself may not say.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ReadOptions {
+    /// The sample rate in Hz. `None`: derived from the `time` column (which then needs at
+    /// least two rows); `Some`: used as is, the `time` column is only checked to hold numbers.
+    pub rate_hz: Option<f64>,
+    /// The unit of coordinate columns without a unit suffix (`RASI_x`). `None`: the suffixes
+    /// are required. A unit that disagrees with the suffixes is an error, never a rescaling.
+    pub unit: Option<LengthUnit>,
+}
+
+/// Why a marker CSV file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum CsvMarkersError {
+    /// Reading the bytes failed.
+    #[error("reading: {0}")]
+    Io(#[from] std::io::Error),
+    /// The text is malformed at a position (lines and fields start at 1).
+    #[error(transparent)]
+    Text(#[from] TextError),
+    /// The header and rows parse but do not make a trial (a label twice, a bad rate given).
+    #[error("{0}")]
+    Trial(#[from] TrialError),
+}
+
+/// Reads a marker CSV file.
+///
+/// # Errors
+/// [`CsvMarkersError`] naming the line and field of the first problem.
+pub fn read(mut reader: impl Read, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes)?;
+    parse(&bytes, options)
+}
+
+/// A coordinate column's name split into label, axis (0, 1, 2) and unit suffix.
+fn column(name: &str) -> Option<(&str, usize, Option<LengthUnit>)> {
+    if let Some((head, tail)) = name.rsplit_once('_')
+        && let Some(unit) = LengthUnit::parse(tail)
+        && let Some((label, axis)) = label_axis(head)
+    {
+        return Some((label, axis, Some(unit)));
+    }
+    label_axis(name).map(|(label, axis)| (label, axis, None))
+}
+
+fn label_axis(s: &str) -> Option<(&str, usize)> {
+    let b = s.as_bytes();
+    let [.., sep, axis] = b else { return None };
+    let axis = match axis.to_ascii_lowercase() {
+        b'x' => 0,
+        b'y' => 1,
+        b'z' => 2,
+        _ => return None,
+    };
+    (matches!(sep, b'_' | b'.') && b.len() > 2).then(|| (&s[..s.len() - 2], axis))
+}
+
+fn unquote(s: &str) -> &str {
+    let s = s.trim();
+    s.strip_prefix('"').and_then(|s| s.strip_suffix('"')).unwrap_or(s)
+}
+
+/// The labels and the unit named by the header row (line 1).
+fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit), TextError> {
+    let line = std::str::from_utf8(line).map_err(|_| TextError::at(1, TextErrorKind::NotUtf8))?;
+    let cols: Vec<&str> = line.split(',').map(unquote).collect();
+    let bad = |field: usize, expected: String| {
+        let found = shorten(cols.get(field - 1).copied().unwrap_or(""));
+        TextError::at_field(1, field, TextErrorKind::Header { expected, found })
+    };
+    for (k, want) in ["frame", "time"].into_iter().enumerate() {
+        if !cols.get(k).is_some_and(|c| c.eq_ignore_ascii_case(want)) {
+            return Err(bad(k + 1, format!("'{want}'")));
+        }
+    }
+    if cols.len() < 5 || (cols.len() - 2) % 3 != 0 {
+        let field = if cols.len() < 5 { cols.len() + 1 } else { cols.len() };
+        return Err(bad(field, "'frame,time' then 3 columns '<label>_x_<unit>,<label>_y_<unit>,<label>_z_<unit>' per marker".into()));
+    }
+    let mut labels = Vec::with_capacity((cols.len() - 2) / 3);
+    let mut unit = None;
+    for (k, c) in cols.iter().enumerate().skip(2) {
+        let axis = (k - 2) % 3;
+        let want = || {
+            let l = labels.last().map_or("<label>", |l: &String| if axis == 0 { "<label>" } else { l.as_str() });
+            let u = unit.flatten().map_or("<unit>", LengthUnit::symbol);
+            format!("'{l}_{}_{u}'", ["x", "y", "z"][axis])
+        };
+        let Some((label, a, u)) = column(c) else { return Err(bad(k + 1, want())) };
+        let same_label = axis == 0 || labels.last().is_some_and(|l| l == label);
+        if a != axis || !same_label || unit.is_some_and(|unit| unit != u) {
+            return Err(bad(k + 1, want()));
+        }
+        unit = Some(u);
+        if axis == 0 {
+            labels.push(label.to_owned());
+        }
+    }
+    let unit = match (unit.flatten(), options.unit) {
+        (Some(h), Some(o)) if h != o => {
+            return Err(TextError::at_field(1, 3, TextErrorKind::Invalid(format!(
+                "the columns say the unit is {}, the read options say {}",
+                h.symbol(),
+                o.symbol()
+            ))));
+        }
+        (Some(u), _) | (None, Some(u)) => u,
+        (None, None) => return Err(bad(3, "a unit suffix, '<label>_x_mm' or '<label>_x_m' (or the unit in the read options)".into())),
+    };
+    Ok((labels, unit))
+}
+
+/// Parses a marker CSV file held in memory.
+///
+/// ```
+/// use um2as_core::io::csv_markers::{self, ReadOptions};
+/// use um2as_core::units::LengthUnit;
+/// let text = "frame,time,C7.x,C7.y,C7.z\n5,0,1,2,3\n6,0.02,4,5,6\n";
+/// let options = ReadOptions { unit: Some(LengthUnit::Metre), ..Default::default() };
+/// let trial = csv_markers::parse(text.as_bytes(), &options).unwrap();
+/// assert_eq!((trial.first_frame(), trial.rate_hz(), trial.unit()), (5, 50.0, LengthUnit::Metre));
+/// assert_eq!(trial.position(1, 0), [4.0, 5.0, 6.0]);
+/// ```
+///
+/// # Errors
+/// [`CsvMarkersError`] naming the line and field of the first problem.
+pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
+    let mut it = lines(strip_bom(bytes));
+    let (_, head) = it
+        .next()
+        .ok_or_else(|| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: "the header row 'frame,time,…'".into() }))?;
+    let (labels, unit) = header(head, options)?;
+    let markers = labels.len();
+    let fields = 2 + 3 * markers;
+    let mut positions = Vec::with_capacity(bytes.len() / 8);
+    let mut frames = FrameNumbers::default();
+    let (mut times, mut rows) = (Vec::new(), Vec::new());
+    for (n, l) in it {
+        if trim(l).is_empty() {
+            continue;
+        }
+        let mut f = Fields::new(l, b',', n);
+        let number = |f: &mut Fields<'_>| match f.next_number() {
+            Some(v) => v,
+            None => Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: f.field() })),
+        };
+        frames.check(number(&mut f)?, n, 1)?;
+        let t = number(&mut f)?;
+        if options.rate_hz.is_none() {
+            times.push(t);
+            rows.push(n);
+        }
+        for _ in 0..markers {
+            let p = [number(&mut f)?, number(&mut f)?, number(&mut f)?];
+            if p.iter().any(|v| v.is_nan()) {
+                positions.extend_from_slice(&[f64::NAN; 3]);
+            } else {
+                positions.extend_from_slice(&p);
+            }
+        }
+        if f.next_field().is_some() {
+            f.last_filled();
+            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: f.field() }).into());
+        }
+    }
+    let rate_hz = match options.rate_hz {
+        Some(r) => r,
+        None => rate_from_times(&times).map_err(|e| rate_error(e, &rows))?,
+    };
+    Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(frames.first().unwrap_or(1)))
+}
+
+/// A [`RateError`] at the line of its row (`rows[k]` is row `k`'s line), in field 2 (`time`).
+pub(crate) fn rate_error(e: RateError, rows: &[usize]) -> TextError {
+    let line = |row: usize| rows.get(row).copied().unwrap_or(1);
+    let invalid = |s: String| TextErrorKind::Invalid(s);
+    match e {
+        RateError::TooFewRows => TextError::at(
+            rows.first().copied().unwrap_or(1),
+            invalid(format!("{} rows give no sample rate: at least two times are needed, or the rate in the read options", rows.len())),
+        ),
+        RateError::Missing { row } => {
+            TextError::at_field(line(row), 2, invalid("expected a time (the sample rate comes from the times), found an empty field".into()))
+        }
+        RateError::Irregular { row } => TextError::at_field(
+            line(row),
+            2,
+            invalid("the time is off the constant sample rate of the first and last rows (give the rate in the read options to ignore the times)".into()),
+        ),
+    }
+}
+
+/// Writes a trial as marker CSV (the layout in the [module docs](self)).
+///
+/// # Errors
+/// The writer's I/O errors, and [`std::io::ErrorKind::InvalidInput`] (before anything is
+/// written) for a label that would not read back the same (empty, surrounding white space, a
+/// comma, a quote or a line break) or an infinite coordinate.
+pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
+    if let Some(l) = trial.labels().iter().find(|l| !writable_label(l, b',')) {
+        return Err(unwritable("the marker label", l));
+    }
+    if trial.positions().iter().any(|v| v.is_infinite()) {
+        return Err(infinite("coordinate"));
+    }
+    let unit = trial.unit().symbol();
+    let mut buf = Vec::with_capacity(1 << 16);
+    buf.extend_from_slice(b"frame,time");
+    for l in trial.labels() {
+        for axis in ["x", "y", "z"] {
+            buf.extend_from_slice(format!(",{l}_{axis}_{unit}").as_bytes());
+        }
+    }
+    buf.push(b'\n');
+    for f in 0..trial.frames() {
+        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
+        buf.push(b',');
+        push_number(&mut buf, trial.time(f));
+        for v in trial.frame(f) {
+            buf.push(b',');
+            if !v.is_nan() {
+                push_number(&mut buf, *v);
+            }
+        }
+        buf.push(b'\n');
+        if buf.len() > 1 << 16 {
+            out.write_all(&buf)?;
+            buf.clear();
+        }
+    }
+    out.write_all(&buf)
+}

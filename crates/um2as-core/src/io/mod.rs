@@ -5,6 +5,7 @@
 pub mod angle_file;
 pub mod angles_csv;
 pub mod c3d;
+pub mod calibration_files;
 pub mod csv_markers;
 pub mod mot;
 pub mod tdc;

@@ -99,36 +99,38 @@ pub fn trim(mut s: &[u8]) -> &[u8] {
     s
 }
 
-/// Appends the shortest decimal text that reads back to exactly `v` (`NaN` for NaN).
+/// Appends the shortest decimal text that reads back to exactly `v` (`NaN` for NaN; `-0` for
+/// negative zero, so that the sign survives).
 pub fn push_number(out: &mut Vec<u8>, v: f64) {
     if v.is_nan() {
         out.extend_from_slice(b"NaN");
     } else if v.is_infinite() {
         out.extend_from_slice(if v > 0.0 { b"inf" } else { b"-inf" });
     } else if v == v.trunc() && v.abs() < 1e15 {
-        let mut b = itoa_buf(v as i64);
-        out.append(&mut b);
+        if v.is_sign_negative() {
+            out.push(b'-');
+        }
+        // Exact: |v| < 1e15 < 2^53 is a whole number.
+        push_uint(out, v.abs() as u64);
     } else {
         let mut buf = ryu::Buffer::new();
         out.extend_from_slice(buf.format_finite(v).as_bytes());
     }
 }
 
-fn itoa_buf(mut n: i64) -> Vec<u8> {
-    if n == 0 {
-        return vec![b'0'];
-    }
-    let neg = n < 0;
-    let mut digits = Vec::with_capacity(20);
-    while n != 0 {
-        digits.push(b'0' + (n % 10).unsigned_abs() as u8);
+/// Appends a whole number in decimal, without allocating.
+pub fn push_uint(out: &mut Vec<u8>, mut n: u64) {
+    let mut digits = [0u8; 20];
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
         n /= 10;
+        if n == 0 {
+            break;
+        }
     }
-    if neg {
-        digits.push(b'-');
-    }
-    digits.reverse();
-    digits
+    out.extend_from_slice(&digits[k..]);
 }
 
 /// Splits a byte buffer into lines (without `\n` or `\r\n`), numbered from 1.
@@ -141,6 +143,338 @@ pub fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
         n += 1;
         Some((n, l.strip_suffix(b"\r").unwrap_or(l)))
     })
+}
+
+/// The bytes without a leading UTF-8 byte-order mark (spreadsheets write one in "CSV UTF-8").
+pub fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
+/// True for the bytes trimmed around a field: ASCII white space other than the separator.
+#[inline]
+fn is_blank(b: u8, sep: u8) -> bool {
+    b != sep && matches!(b, b' ' | b'\t' | b'\r' | b'\n' | b'\x0C')
+}
+
+/// A cursor over the fields of one line, split at a separator byte, that parses numbers in
+/// place: one pass over the bytes, no allocation. Fields are numbered from 1, as in
+/// [`TextError`]. A line of `n` separators has `n + 1` fields (an empty line has one, empty).
+///
+/// Numbers follow [`parse_number`]: white space around a field is ignored, an empty field or
+/// `NaN` (any case) is NaN (missing), infinite values and trailing junk are refused.
+///
+/// ```
+/// use um2as_core::io::text::Fields;
+/// let mut f = Fields::new(b"1.5\t\tNaN\t2e3", b'\t', 7);
+/// assert_eq!(f.next_number().unwrap().unwrap(), 1.5);
+/// assert!(f.next_number().unwrap().unwrap().is_nan());
+/// assert!(f.next_number().unwrap().unwrap().is_nan());
+/// assert_eq!(f.next_number().unwrap().unwrap(), 2000.0);
+/// assert!(f.next_number().is_none());
+/// assert_eq!(f.field(), 4);
+/// let mut f = Fields::new(b"1\tx", b'\t', 7);
+/// assert!(f.next_number().unwrap().is_ok());
+/// let err = f.next_number().unwrap().unwrap_err();
+/// assert_eq!((err.line, err.field), (7, Some(2)));
+/// ```
+#[derive(Clone, Debug)]
+pub struct Fields<'a> {
+    rest: &'a [u8],
+    done: bool,
+    sep: u8,
+    line: usize,
+    field: usize,
+}
+
+impl<'a> Fields<'a> {
+    /// A cursor over `bytes` (one line, without its line break), which is line `line` of its
+    /// file (for errors).
+    pub fn new(bytes: &'a [u8], sep: u8, line: usize) -> Self {
+        Self { rest: bytes, done: false, sep, line, field: 0 }
+    }
+
+    /// The line number given to [`Fields::new`].
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// The 1-based number of the field last returned (0 before the first); once the fields
+    /// are exhausted, the number of fields of the line.
+    pub fn field(&self) -> usize {
+        self.field
+    }
+
+    /// The next field's bytes, untrimmed, or `None` after the last field.
+    pub fn next_field(&mut self) -> Option<&'a [u8]> {
+        if self.done {
+            return None;
+        }
+        self.field += 1;
+        let s = self.rest;
+        match s.iter().position(|&b| b == self.sep) {
+            Some(i) => {
+                self.rest = &s[i + 1..];
+                Some(&s[..i])
+            }
+            None => {
+                self.done = true;
+                self.rest = &[];
+                Some(s)
+            }
+        }
+    }
+
+    /// The next field as a number, or `None` after the last field.
+    ///
+    /// # Errors
+    /// [`TextErrorKind::NotANumber`] at this line and field when the field is not a number.
+    #[inline]
+    pub fn next_number(&mut self) -> Option<Result<f64, TextError>> {
+        if self.done {
+            return None;
+        }
+        self.field += 1;
+        let (s, sep) = (self.rest, self.sep);
+        let mut i = 0;
+        while i < s.len() && is_blank(s[i], sep) {
+            i += 1;
+        }
+        let v = if i == s.len() || s[i] == sep {
+            f64::NAN
+        } else {
+            match fast_float2::parse_partial::<f64, _>(&s[i..]) {
+                Ok((v, n)) if !v.is_infinite() => {
+                    i += n;
+                    while i < s.len() && is_blank(s[i], sep) {
+                        i += 1;
+                    }
+                    if i < s.len() && s[i] != sep {
+                        return Some(Err(self.bad_field()));
+                    }
+                    v
+                }
+                _ => return Some(Err(self.bad_field())),
+            }
+        };
+        if i < s.len() {
+            self.rest = &s[i + 1..];
+        } else {
+            self.done = true;
+            self.rest = &[];
+        }
+        Some(Ok(v))
+    }
+
+    /// Skips the remaining fields and returns the number of the last one that is not blank
+    /// (`None` when all are blank): for rows that may end in empty fields.
+    pub fn last_filled(&mut self) -> Option<usize> {
+        let mut last = None;
+        while let Some(f) = self.next_field() {
+            if !trim(f).is_empty() {
+                last = Some(self.field);
+            }
+        }
+        last
+    }
+
+    fn bad_field(&mut self) -> TextError {
+        let s = self.rest;
+        let end = s.iter().position(|&b| b == self.sep).unwrap_or(s.len());
+        self.done = true;
+        self.rest = &[];
+        let found = shorten(&String::from_utf8_lossy(trim(&s[..end])));
+        TextError::at_field(self.line, self.field, TextErrorKind::NotANumber { found })
+    }
+}
+
+/// Why [`rate_from_times`] found no constant sample rate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum RateError {
+    /// Fewer than two rows: one time gives no rate.
+    #[error("a time column needs at least two rows to give a sample rate")]
+    TooFewRows,
+    /// A time is missing (NaN).
+    #[error("row {row} has no time")]
+    Missing {
+        /// Row index, from 0.
+        row: usize,
+    },
+    /// The times do not increase at a constant rate: row `row` (from 0) is more than a
+    /// hundredth of a sample period away from every constant rate that fits the ends.
+    #[error("row {row} is off the constant sample rate of the first and last rows")]
+    Irregular {
+        /// Row index, from 0.
+        row: usize,
+    },
+}
+
+/// The sample rate (Hz) of a time column (seconds, one row per sample): the rate `r` with
+/// `times[k] = times[0] + k / r`.
+///
+/// The rate is estimated from the first and last rows, then the decimal with the fewest
+/// significant digits is taken that reproduces every time *exactly* as
+/// `(s + k) as f64 / r`, with `s = round(times[0] · r)` — how um2as's writers compute times,
+/// so the rate of a file they wrote is recovered to the last bit whenever it is the shortest
+/// decimal that gives those times (e.g. 100, 120, 59.94). Failing that, the shortest decimal
+/// that keeps every time within a hundredth of a sample period (times rounded by other tools).
+///
+/// ```
+/// use um2as_core::io::text::rate_from_times;
+/// let times: Vec<f64> = (0..500).map(|k| (3 + k) as f64 / 59.94).collect();
+/// assert_eq!(rate_from_times(&times), Ok(59.94));
+/// let rounded: Vec<f64> = (0..500).map(|k| (k as f64 / 120.0 * 1e4).round() / 1e4).collect();
+/// assert_eq!(rate_from_times(&rounded), Ok(120.0));
+/// ```
+///
+/// # Errors
+/// [`RateError`] for fewer than two rows, a missing time, or times off a constant rate.
+pub fn rate_from_times(times: &[f64]) -> Result<f64, RateError> {
+    let (Some(&t0), Some(&last)) = (times.first(), times.last()) else {
+        return Err(RateError::TooFewRows);
+    };
+    if times.len() < 2 {
+        return Err(RateError::TooFewRows);
+    }
+    if let Some(row) = times.iter().position(|t| !t.is_finite()) {
+        return Err(RateError::Missing { row });
+    }
+    let estimate = (times.len() - 1) as f64 / (last - t0);
+    if !(estimate.is_finite() && estimate > 0.0) {
+        return Err(RateError::Irregular { row: times.len() - 1 });
+    }
+    let exact = |r: f64| {
+        let s = (t0 * r).round();
+        times.iter().enumerate().all(|(k, t)| (s + k as f64) / r == *t)
+    };
+    let close = |r: f64| {
+        let tol = 0.01 / r;
+        times.iter().enumerate().all(|(k, t)| (t - (t0 + k as f64 / r)).abs() <= tol)
+    };
+    let candidates = || (1..=17).map(|d| round_significant(estimate, d));
+    if let Some(r) = candidates().find(|r| exact(*r)) {
+        return Ok(r);
+    }
+    let mut r = estimate;
+    for _ in 0..8 {
+        r = r.next_down();
+    }
+    for _ in 0..17 {
+        if exact(r) {
+            return Ok(r);
+        }
+        r = r.next_up();
+    }
+    if let Some(r) = candidates().find(|r| close(*r)) {
+        return Ok(r);
+    }
+    let tol = 0.01 / estimate;
+    let row = times
+        .iter()
+        .enumerate()
+        .position(|(k, t)| (t - (t0 + k as f64 / estimate)).abs() > tol)
+        .unwrap_or(times.len() - 1);
+    Err(RateError::Irregular { row })
+}
+
+/// `v` rounded to `digits` significant decimal digits (1 to 17).
+fn round_significant(v: f64, digits: usize) -> f64 {
+    format!("{:.*e}", digits.saturating_sub(1), v).parse().unwrap_or(v)
+}
+
+/// The degrees to write for an angle of `radians` so that reading them back with
+/// [`f64::to_radians`] gives `radians` to the last bit: `radians.to_degrees()` or one of its
+/// nearest neighbours. Not every `f64` of radians has such a neighbour (degrees are the coarser
+/// grid in places); for those, `radians.to_degrees()`, which reads back within one ulp.
+///
+/// ```
+/// use um2as_core::io::text::exact_degrees;
+/// let r = 0.123456789_f64;
+/// assert_eq!(exact_degrees(r).to_radians(), r);
+/// ```
+pub fn exact_degrees(radians: f64) -> f64 {
+    let d = radians.to_degrees();
+    if !d.is_finite() || d.to_radians() == radians {
+        return d;
+    }
+    let (mut up, mut down) = (d, d);
+    for _ in 0..2 {
+        up = up.next_up();
+        down = down.next_down();
+        if up.to_radians() == radians {
+            return up;
+        }
+        if down.to_radians() == radians {
+            return down;
+        }
+    }
+    d
+}
+
+/// `v` as a whole number, when it is one (finite, not negative, below 2^53).
+pub(crate) fn as_whole(v: f64) -> Option<u64> {
+    (v.is_finite() && v >= 0.0 && v == v.trunc() && v < 9_007_199_254_740_992.0).then(|| v as u64)
+}
+
+/// Checks a `frame` column: the first row gives the first frame number (a whole number that
+/// fits a `u32`); each further row must be the next number.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct FrameNumbers {
+    first: Option<u32>,
+    rows: u64,
+}
+
+impl FrameNumbers {
+    /// Checks the frame number `v` of the next row, at `line` and `field`.
+    pub(crate) fn check(&mut self, v: f64, line: usize, field: usize) -> Result<(), TextError> {
+        let expected = self.first.map(|f| u64::from(f) + self.rows);
+        let ok = match (as_whole(v), expected) {
+            (Some(n), None) => match u32::try_from(n) {
+                Ok(n) => {
+                    self.first = Some(n);
+                    true
+                }
+                Err(_) => false,
+            },
+            (Some(n), Some(e)) => n == e,
+            (None, _) => false,
+        };
+        if !ok {
+            let want = match expected {
+                Some(e) => format!("frame number {e} (one more than the row before)"),
+                None => "a whole frame number from 0 to 4294967295".to_owned(),
+            };
+            let found = if v.is_nan() { "an empty field".to_owned() } else { format!("'{v}'") };
+            return Err(TextError::at_field(line, field, TextErrorKind::Invalid(format!("expected {want}, found {found}"))));
+        }
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// The first row's frame number, once a row was checked.
+    pub(crate) fn first(&self) -> Option<u32> {
+        self.first
+    }
+}
+
+/// Whether a label can be written as one field of a `sep`-separated header and read back the
+/// same: not empty, no surrounding white space, no separator, quote or line break.
+pub(crate) fn writable_label(label: &str, sep: u8) -> bool {
+    !label.is_empty()
+        && label.trim() == label
+        && !label.bytes().any(|b| b == sep || matches!(b, b'"' | b'\n' | b'\r'))
+}
+
+/// The error a writer returns for a label it cannot write.
+pub(crate) fn unwritable(what: &str, label: &str) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("cannot write {what} '{}': it must be non-empty, without surrounding white space, separators, quotes or line breaks", shorten(label)),
+    )
+}
+
+/// The error a writer returns for an infinite value, which no reader accepts.
+pub(crate) fn infinite(what: &str) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("cannot write an infinite {what}"))
 }
 
 #[cfg(test)]
