@@ -19,6 +19,7 @@
 
 use crate::motion::Motion;
 use um2as_core::io::text::{TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim};
+
 use um2as_core::model::builtin::THESIS_JOINTS;
 
 /// Parses an angle file into a motion at `rate_hz` (the file carries no rate).
@@ -86,9 +87,26 @@ pub fn write(motion: &Motion, mut out: impl std::io::Write) -> std::io::Result<(
             if k > 0 {
                 buf.push(b' ');
             }
-            push_number(&mut buf, a.to_degrees());
+            push_degrees(&mut buf, *a);
         }
         buf.push(b'\n');
     }
     out.write_all(&buf)
+}
+
+/// Appends the shortest decimal number of degrees that reads back (through
+/// `f64::to_radians`) to exactly `radians`, so that −2 + k·3° is written as such and not as
+/// its radian round-off (`3.0000000000000004`).
+fn push_degrees(buf: &mut Vec<u8>, radians: f64) {
+    let d = radians.to_degrees();
+    if d.is_finite() {
+        for digits in 0..17 {
+            let s = format!("{d:.digits$}");
+            if s.parse::<f64>().is_ok_and(|v| v.to_radians().to_bits() == radians.to_bits()) {
+                buf.extend_from_slice(s.as_bytes());
+                return;
+            }
+        }
+    }
+    push_number(buf, d);
 }

@@ -23,9 +23,11 @@
 
 pub mod angle_input;
 pub mod cameras;
+pub mod cli;
 pub mod demo;
 pub mod kinematics;
 pub mod motion;
+pub mod output;
 pub mod realism;
 pub mod rng;
 pub mod skeleton;

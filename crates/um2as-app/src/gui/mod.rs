@@ -1,1 +1,87 @@
-//! The app (in progress).
+//! The desktop app: stick-figure playback and joint-angle plots, with the thesis's File /
+//! Joints / Calculate / Plot workflow (Miller 1997, §3.4).
+//!
+//! The shape, after eframe_template and rerun's viewer:
+//!
+//! * [`App`] owns everything; [`App::frame_ui`] is one frame: poll the background work, turn
+//!   keys into [`Command`]s, advance the [`Playback`] by the frame's `dt`, draw every panel
+//!   (each UI function, `*_ui`, only reads the data and pushes [`Command`]s), then apply the
+//!   commands.
+//! * [`Settings`] is what persists between runs (plot choices, playback speed, view options,
+//!   recent files), in eframe's storage. The loaded trial and its angles ([`Session`]) never
+//!   persist.
+//! * Every number comes from `um2as-core`: [`Session`] holds the trial, the model and the
+//!   [`Analysed`] angle table; [`Figure`] turns the model's frame definitions into lines to
+//!   draw, with poses from [`um2as_core::frame::ResolvedFrame::build`]; the views only
+//!   project and paint.
+//! * Long work (the analysis of a big trial) runs on a [`worker::Job`] thread; the window
+//!   keeps drawing, with a spinner in the status bar.
+
+mod analysed;
+mod app;
+mod apply;
+mod camera;
+mod choice;
+mod command;
+mod envelope;
+mod export;
+mod figure;
+mod flag_runs;
+mod joints_ui;
+mod keyboard;
+mod layout;
+mod menu_ui;
+mod model_pick;
+mod path_dialog;
+mod playback;
+mod playback_ui;
+mod plot_settings;
+mod plot_ui;
+mod readiness;
+mod recent;
+mod session;
+mod settings;
+mod status;
+mod view_settings;
+mod view_ui;
+pub mod worker;
+
+pub use analysed::Analysed;
+pub use app::App;
+pub use camera::{Anatomical, OrbitCamera, Projection};
+pub use choice::{JointChoice, JointPick};
+pub use command::{Command, ExportRegion};
+pub use envelope::Envelope;
+pub use figure::{Figure, LineKind, Scene, SceneAxes, SceneLine, Side};
+pub use flag_runs::FlagRuns;
+pub use model_pick::{ModelFit, fits, pick};
+pub use path_dialog::{PathDialog, PathPurpose};
+pub use playback::{Playback, PlaybackSettings};
+pub use plot_settings::{PlotSettings, XAxis};
+pub use plot_ui::PlottedSeries;
+pub use readiness::{Missing, readiness};
+pub use recent::RecentFiles;
+pub use session::{Session, Source};
+pub use settings::Settings;
+pub use status::{Status, Tone};
+pub use view_settings::ViewSettings;
+
+use std::path::PathBuf;
+
+/// Runs the app in a native window: on `path` if given, else on the built-in demo trial.
+///
+/// # Errors
+/// eframe's, when no window can be opened (no display, no OpenGL).
+pub fn run(path: Option<PathBuf>) -> eframe::Result<()> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("um2as")
+            .with_app_id("um2as")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([640.0, 420.0])
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Glow,
+        ..Default::default()
+    };
+    eframe::run_native("um2as", options, Box::new(move |cc| Ok(Box::new(App::new(cc, path)))))
+}

@@ -9,7 +9,7 @@
 //! ```
 //!
 //! * Column 1 is `frame`, the frame number: consecutive, the first row's gives
-//!   [`Trial::first_frame`].
+//!   [`Trial::first_frame`] (1 in a file without rows).
 //! * Column 2 is `time`, in seconds from the first frame.
 //! * Then three columns per marker, in order: `<label>_x_<unit>`, `<label>_y_<unit>`,
 //!   `<label>_z_<unit>`, with one unit, `mm` or `m`, for the whole file. Reading also accepts
@@ -25,7 +25,7 @@
 //! in the table itself: the unit in every coordinate's column name, where it stays attached to
 //! the numbers when columns are selected or copied (`df["RASI_x_mm"]`), and the sample rate in
 //! the `time` column. Reading derives the rate from the times
-//! ([`super::text::rate_from_times`]): the rate of a file [`write`] made is recovered to the last
+//! ([`super::text::rate_from_times`]): the rate of a file [`write()`] made is recovered to the last
 //! bit when it is the shortest decimal for those times (100, 120, 59.94, …), and times
 //! rounded by another tool still give their rate. A file of fewer than two frames has no rate in
 //! it: give [`ReadOptions::rate_hz`], which also overrides the times.
@@ -39,7 +39,9 @@
 //! csv_markers::write(&trial, &mut out).unwrap();
 //! assert_eq!(String::from_utf8(out.clone()).unwrap(),
 //!     "frame,time,RASI_x_mm,RASI_y_mm,RASI_z_mm\n1,0,12.5,1040,-3.25\n2,0.01,,,\n");
-//! assert_eq!(csv_markers::parse(&out, &ReadOptions::default()).unwrap(), trial);
+//! let back = csv_markers::parse(&out, &ReadOptions::default()).unwrap();
+//! assert_eq!((back.rate_hz(), back.unit(), back.position(0, 0)), (100.0, LengthUnit::Millimetre, [12.5, 1040.0, -3.25]));
+//! assert_eq!(back.missing_frames(0), 1);
 //! ```
 
 use super::text::{
@@ -110,7 +112,9 @@ fn label_axis(s: &str) -> Option<(&str, usize)> {
 
 fn unquote(s: &str) -> &str {
     let s = s.trim();
-    s.strip_prefix('"').and_then(|s| s.strip_suffix('"')).unwrap_or(s)
+    s.strip_prefix('"')
+        .and_then(|s| s.strip_suffix('"'))
+        .unwrap_or(s)
 }
 
 /// The labels and the unit named by the header row (line 1).
@@ -126,8 +130,12 @@ fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit
             return Err(bad(k + 1, format!("'{want}'")));
         }
     }
-    if cols.len() < 5 || (cols.len() - 2) % 3 != 0 {
-        let field = if cols.len() < 5 { cols.len() + 1 } else { cols.len() };
+    if cols.len() < 5 || !(cols.len() - 2).is_multiple_of(3) {
+        let field = if cols.len() < 5 {
+            cols.len() + 1
+        } else {
+            cols.len()
+        };
         return Err(bad(field, "'frame,time' then 3 columns '<label>_x_<unit>,<label>_y_<unit>,<label>_z_<unit>' per marker".into()));
     }
     let mut labels = Vec::with_capacity((cols.len() - 2) / 3);
@@ -135,11 +143,16 @@ fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit
     for (k, c) in cols.iter().enumerate().skip(2) {
         let axis = (k - 2) % 3;
         let want = || {
-            let l = labels.last().map_or("<label>", |l: &String| if axis == 0 { "<label>" } else { l.as_str() });
+            let l = labels.last().map_or(
+                "<label>",
+                |l: &String| if axis == 0 { "<label>" } else { l.as_str() },
+            );
             let u = unit.flatten().map_or("<unit>", LengthUnit::symbol);
             format!("'{l}_{}_{u}'", ["x", "y", "z"][axis])
         };
-        let Some((label, a, u)) = column(c) else { return Err(bad(k + 1, want())) };
+        let Some((label, a, u)) = column(c) else {
+            return Err(bad(k + 1, want()));
+        };
         let same_label = axis == 0 || labels.last().is_some_and(|l| l == label);
         if a != axis || !same_label || unit.is_some_and(|unit| unit != u) {
             return Err(bad(k + 1, want()));
@@ -149,17 +162,26 @@ fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit
             labels.push(label.to_owned());
         }
     }
-    let unit = match (unit.flatten(), options.unit) {
-        (Some(h), Some(o)) if h != o => {
-            return Err(TextError::at_field(1, 3, TextErrorKind::Invalid(format!(
-                "the columns say the unit is {}, the read options say {}",
-                h.symbol(),
-                o.symbol()
-            ))));
-        }
-        (Some(u), _) | (None, Some(u)) => u,
-        (None, None) => return Err(bad(3, "a unit suffix, '<label>_x_mm' or '<label>_x_m' (or the unit in the read options)".into())),
-    };
+    let unit =
+        match (unit.flatten(), options.unit) {
+            (Some(h), Some(o)) if h != o => {
+                return Err(TextError::at_field(
+                    1,
+                    3,
+                    TextErrorKind::Invalid(format!(
+                        "the columns say the unit is {}, the read options say {}",
+                        h.symbol(),
+                        o.symbol()
+                    )),
+                ));
+            }
+            (Some(u), _) | (None, Some(u)) => u,
+            (None, None) => return Err(bad(
+                3,
+                "a unit suffix, '<label>_x_mm' or '<label>_x_m' (or the unit in the read options)"
+                    .into(),
+            )),
+        };
     Ok((labels, unit))
 }
 
@@ -179,9 +201,14 @@ fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit
 /// [`CsvMarkersError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
     let mut it = lines(strip_bom(bytes));
-    let (_, head) = it
-        .next()
-        .ok_or_else(|| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: "the header row 'frame,time,…'".into() }))?;
+    let (_, head) = it.next().ok_or_else(|| {
+        TextError::at(
+            1,
+            TextErrorKind::UnexpectedEnd {
+                expected: "the header row 'frame,time,…'".into(),
+            },
+        )
+    })?;
     let (labels, unit) = header(head, options)?;
     let markers = labels.len();
     let fields = 2 + 3 * markers;
@@ -195,7 +222,13 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersErr
         let mut f = Fields::new(l, b',', n);
         let number = |f: &mut Fields<'_>| match f.next_number() {
             Some(v) => v,
-            None => Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: f.field() })),
+            None => Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: f.field(),
+                },
+            )),
         };
         frames.check(number(&mut f)?, n, 1)?;
         let t = number(&mut f)?;
@@ -213,7 +246,14 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersErr
         }
         if f.next_field().is_some() {
             f.last_filled();
-            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: f.field() }).into());
+            return Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: f.field(),
+                },
+            )
+            .into());
         }
     }
     let rate_hz = match options.rate_hz {

@@ -190,7 +190,13 @@ impl<'a> Fields<'a> {
     /// A cursor over `bytes` (one line, without its line break), which is line `line` of its
     /// file (for errors).
     pub fn new(bytes: &'a [u8], sep: u8, line: usize) -> Self {
-        Self { rest: bytes, done: false, sep, line, field: 0 }
+        Self {
+            rest: bytes,
+            done: false,
+            sep,
+            line,
+            field: 0,
+        }
     }
 
     /// The line number given to [`Fields::new`].
@@ -243,7 +249,9 @@ impl<'a> Fields<'a> {
             f64::NAN
         } else {
             match fast_float2::parse_partial::<f64, _>(&s[i..]) {
-                Ok((v, n)) if !v.is_infinite() => {
+                // `NaN` (3 bytes) is missing; `+nan`, `-nan` and infinities are refused, as in
+                // `parse_number`.
+                Ok((v, n)) if v.is_finite() || (v.is_nan() && n == 3) => {
                     i += n;
                     while i < s.len() && is_blank(s[i], sep) {
                         i += 1;
@@ -340,15 +348,23 @@ pub fn rate_from_times(times: &[f64]) -> Result<f64, RateError> {
     }
     let estimate = (times.len() - 1) as f64 / (last - t0);
     if !(estimate.is_finite() && estimate > 0.0) {
-        return Err(RateError::Irregular { row: times.len() - 1 });
+        return Err(RateError::Irregular {
+            row: times.len() - 1,
+        });
     }
     let exact = |r: f64| {
         let s = (t0 * r).round();
-        times.iter().enumerate().all(|(k, t)| (s + k as f64) / r == *t)
+        times
+            .iter()
+            .enumerate()
+            .all(|(k, t)| (s + k as f64) / r == *t)
     };
     let close = |r: f64| {
         let tol = 0.01 / r;
-        times.iter().enumerate().all(|(k, t)| (t - (t0 + k as f64 / r)).abs() <= tol)
+        times
+            .iter()
+            .enumerate()
+            .all(|(k, t)| (t - (t0 + k as f64 / r)).abs() <= tol)
     };
     let candidates = || (1..=17).map(|d| round_significant(estimate, d));
     if let Some(r) = candidates().find(|r| exact(*r)) {
@@ -378,17 +394,21 @@ pub fn rate_from_times(times: &[f64]) -> Result<f64, RateError> {
 
 /// `v` rounded to `digits` significant decimal digits (1 to 17).
 fn round_significant(v: f64, digits: usize) -> f64 {
-    format!("{:.*e}", digits.saturating_sub(1), v).parse().unwrap_or(v)
+    format!("{:.*e}", digits.saturating_sub(1), v)
+        .parse()
+        .unwrap_or(v)
 }
 
 /// The degrees to write for an angle of `radians` so that reading them back with
-/// [`f64::to_radians`] gives `radians` to the last bit: `radians.to_degrees()` or one of its
-/// nearest neighbours. Not every `f64` of radians has such a neighbour (degrees are the coarser
-/// grid in places); for those, `radians.to_degrees()`, which reads back within one ulp.
+/// [`f64::to_radians`] gives `radians` to the last bit: `radians.to_degrees()` or one of its two
+/// neighbours, whichever converts back exactly. About nine `f64`s of radians in ten have such
+/// a value (every angle that is a short decimal number of degrees among them); for the others
+/// degrees are the coarser grid, no `f64` of degrees converts back exactly, and this returns
+/// `radians.to_degrees()`, which converts back within one ulp.
 ///
 /// ```
 /// use um2as_core::io::text::exact_degrees;
-/// let r = 0.123456789_f64;
+/// let r = 37.5_f64.to_radians();
 /// assert_eq!(exact_degrees(r).to_radians(), r);
 /// ```
 pub fn exact_degrees(radians: f64) -> f64 {
@@ -396,23 +416,15 @@ pub fn exact_degrees(radians: f64) -> f64 {
     if !d.is_finite() || d.to_radians() == radians {
         return d;
     }
-    let (mut up, mut down) = (d, d);
-    for _ in 0..2 {
-        up = up.next_up();
-        down = down.next_down();
-        if up.to_radians() == radians {
-            return up;
-        }
-        if down.to_radians() == radians {
-            return down;
-        }
-    }
-    d
+    [d.next_up(), d.next_down()]
+        .into_iter()
+        .find(|n| n.to_radians() == radians)
+        .unwrap_or(d)
 }
 
 /// `v` as a whole number, when it is one (finite, not negative, below 2^53).
 pub(crate) fn as_whole(v: f64) -> Option<u64> {
-    (v.is_finite() && v >= 0.0 && v == v.trunc() && v < 9_007_199_254_740_992.0).then(|| v as u64)
+    (v.is_finite() && v >= 0.0 && v == v.trunc() && v < 9_007_199_254_740_992.0).then_some(v as u64)
 }
 
 /// Checks a `frame` column: the first row gives the first frame number (a whole number that
@@ -443,8 +455,16 @@ impl FrameNumbers {
                 Some(e) => format!("frame number {e} (one more than the row before)"),
                 None => "a whole frame number from 0 to 4294967295".to_owned(),
             };
-            let found = if v.is_nan() { "an empty field".to_owned() } else { format!("'{v}'") };
-            return Err(TextError::at_field(line, field, TextErrorKind::Invalid(format!("expected {want}, found {found}"))));
+            let found = if v.is_nan() {
+                "an empty field".to_owned()
+            } else {
+                format!("'{v}'")
+            };
+            return Err(TextError::at_field(
+                line,
+                field,
+                TextErrorKind::Invalid(format!("expected {want}, found {found}")),
+            ));
         }
         self.rows += 1;
         Ok(())
@@ -456,25 +476,40 @@ impl FrameNumbers {
     }
 }
 
+/// The frame index of the time `t0` at `rate` Hz: `t0 · rate` when it is within a hundredth
+/// of a whole number of frames from 0 to 4·10⁹.
+pub(crate) fn frame_index(t0: f64, rate: f64) -> Option<usize> {
+    let s = (t0 * rate).round();
+    ((0.0..4e9).contains(&s) && (t0 * rate - s).abs() <= 0.01).then_some(s as usize)
+}
+
 /// Whether a label can be written as one field of a `sep`-separated header and read back the
 /// same: not empty, no surrounding white space, no separator, quote or line break.
 pub(crate) fn writable_label(label: &str, sep: u8) -> bool {
     !label.is_empty()
         && label.trim() == label
-        && !label.bytes().any(|b| b == sep || matches!(b, b'"' | b'\n' | b'\r'))
+        && !label
+            .bytes()
+            .any(|b| b == sep || matches!(b, b'"' | b'\n' | b'\r'))
 }
 
 /// The error a writer returns for a label it cannot write.
 pub(crate) fn unwritable(what: &str, label: &str) -> std::io::Error {
     std::io::Error::new(
         std::io::ErrorKind::InvalidInput,
-        format!("cannot write {what} '{}': it must be non-empty, without surrounding white space, separators, quotes or line breaks", shorten(label)),
+        format!(
+            "cannot write {what} '{}': it must be non-empty, without surrounding white space, separators, quotes or line breaks",
+            shorten(label)
+        ),
     )
 }
 
 /// The error a writer returns for an infinite value, which no reader accepts.
 pub(crate) fn infinite(what: &str) -> std::io::Error {
-    std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("cannot write an infinite {what}"))
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("cannot write an infinite {what}"),
+    )
 }
 
 #[cfg(test)]
@@ -487,7 +522,11 @@ mod tests {
             let mut out = Vec::new();
             push_number(&mut out, v);
             let back = parse_number(&out).unwrap();
-            assert_eq!(back.to_bits() == v.to_bits() || (v == 0.0 && back == 0.0), true, "{v}");
+            assert_eq!(
+                back.to_bits() == v.to_bits() || (v == 0.0 && back == 0.0),
+                true,
+                "{v}"
+            );
         }
     }
 
@@ -504,5 +543,121 @@ mod tests {
         let v: Vec<_> = lines(b"a\r\nb\nc").collect();
         assert_eq!(v, vec![(1, &b"a"[..]), (2, &b"b"[..]), (3, &b"c"[..])]);
         assert_eq!(lines(b"").count(), 0);
+    }
+
+    #[test]
+    fn negative_zero_keeps_its_sign_and_whole_numbers_need_no_exponent() {
+        let mut out = Vec::new();
+        for v in [-0.0, 0.0, 7.0, -12.0, 4294967296.0, 1e15, 0.5] {
+            push_number(&mut out, v);
+            out.push(b' ');
+        }
+        assert_eq!(
+            String::from_utf8(out).unwrap(),
+            "-0 0 7 -12 4294967296 1000000000000000.0 0.5 "
+        );
+        assert!(parse_number(b"-0").unwrap().is_sign_negative());
+        let mut out = Vec::new();
+        push_uint(&mut out, u64::MAX);
+        assert_eq!(out, u64::MAX.to_string().as_bytes());
+    }
+
+    #[test]
+    fn fields_split_like_split_and_parse_like_parse_number() {
+        for line in [&b""[..], b"\t", b"1\t", b" 2 \t\t-3e-2\r", b"nan\tNaN\tNAN"] {
+            let mut f = Fields::new(line, b'\t', 3);
+            let mut got = Vec::new();
+            while let Some(v) = f.next_number() {
+                got.push(v.unwrap());
+            }
+            let want: Vec<f64> = line
+                .split(|b| *b == b'\t')
+                .map(|x| parse_number(x).unwrap())
+                .collect();
+            assert_eq!(got.len(), want.len(), "{line:?}");
+            assert_eq!(f.field(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                assert!(g == w || (g.is_nan() && w.is_nan()), "{line:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn fields_refuse_junk_infinity_and_give_the_field() {
+        for (line, field) in [
+            (&b"1,2x,3"[..], 2),
+            (b"inf", 1),
+            (b"-nan", 1),
+            (b"nanx", 1),
+            (b"1,-infinity", 2),
+            (b"1,1e400", 2),
+            (b"0x10", 1),
+            (b"1,2 3", 2),
+        ] {
+            let mut f = Fields::new(line, b',', 9);
+            let err = std::iter::from_fn(|| f.next_number())
+                .find_map(Result::err)
+                .unwrap();
+            assert_eq!((err.line, err.field), (9, Some(field)), "{line:?}");
+            assert!(matches!(err.kind, TextErrorKind::NotANumber { .. }));
+        }
+        let mut f = Fields::new(b"1,,  ,", b',', 1);
+        assert_eq!(f.next_field(), Some(&b"1"[..]));
+        assert_eq!(f.last_filled(), None);
+        assert_eq!(f.field(), 4);
+    }
+
+    #[test]
+    fn rates_come_back_exactly_from_written_times() {
+        for rate in [
+            1.0, 50.0, 100.0, 120.0, 59.94, 29.97, 250.0, 1000.0, 2000.0, 0.5, 333.25,
+        ] {
+            for start in [0usize, 1, 17, 90_000] {
+                let times: Vec<f64> = (0..300).map(|k| (start + k) as f64 / rate).collect();
+                assert_eq!(rate_from_times(&times), Ok(rate), "{rate} {start}");
+                assert_eq!(rate_from_times(&times[..2]), Ok(rate), "{rate} {start}");
+            }
+        }
+    }
+
+    #[test]
+    fn irregular_or_short_time_columns_give_no_rate() {
+        assert_eq!(rate_from_times(&[]), Err(RateError::TooFewRows));
+        assert_eq!(rate_from_times(&[0.0]), Err(RateError::TooFewRows));
+        assert_eq!(
+            rate_from_times(&[0.0, f64::NAN, 0.2]),
+            Err(RateError::Missing { row: 1 })
+        );
+        assert_eq!(
+            rate_from_times(&[0.0, 0.0]),
+            Err(RateError::Irregular { row: 1 })
+        );
+        assert_eq!(
+            rate_from_times(&[0.2, 0.1]),
+            Err(RateError::Irregular { row: 1 })
+        );
+        // A dropped frame: row 3 is 0.04 s where 0.03 s was due at 100 Hz (ends span 4 rows).
+        let err = rate_from_times(&[0.0, 0.01, 0.02, 0.04, 0.05]);
+        assert!(matches!(err, Err(RateError::Irregular { .. })), "{err:?}");
+    }
+
+    #[test]
+    fn exact_degrees_read_back_within_one_ulp_and_exactly_for_decimal_degrees() {
+        for k in -3600..=3600 {
+            let r = (f64::from(k) * 0.1).to_radians();
+            assert_eq!(exact_degrees(r).to_radians(), r, "{k}");
+        }
+        let mut x = 0.001_f64;
+        while x < 40.0 {
+            for r in [x, -x] {
+                let back = exact_degrees(r).to_radians();
+                assert!(
+                    back == r || back == r.next_up() || back == r.next_down(),
+                    "{r}"
+                );
+            }
+            x *= 1.000_123_4;
+        }
+        assert!(exact_degrees(f64::NAN).is_nan());
     }
 }

@@ -1,16 +1,16 @@
 //! TRC, OpenSim's marker-trajectory file (`.trc`, "track row column"): read and write.
 //!
-//! Tab-separated text, five header lines, then one row per frame:
+//! Tab-separated text (tabs shown as `→`), five header lines, then one row per frame:
 //!
 //! ```text
-//! PathFileType	4	(X/Y/Z)	walk.trc
-//! DataRate	CameraRate	NumFrames	NumMarkers	Units	OrigDataRate	OrigDataStartFrame	OrigNumFrames
-//! 100	100	2	2	mm	100	1	2
-//! Frame#	Time	RASI			LASI
-//! 		X1	Y1	Z1	X2	Y2	Z2
+//! PathFileType→4→(X/Y/Z)→walk.trc
+//! DataRate→CameraRate→NumFrames→NumMarkers→Units→OrigDataRate→OrigDataStartFrame→OrigNumFrames
+//! 100→100→2→2→mm→100→1→2
+//! Frame#→Time→RASI→→→LASI
+//! →→X1→Y1→Z1→X2→Y2→Z2
 //!
-//! 1	0	12.5	1040	-3.25	101.25	1002	-7
-//! 2	0.01	12.625	1040.5	-3.5			
+//! 1→0→12.5→1040→-3.25→101.25→1002→-7
+//! 2→0.01→12.625→1040.5→-3.5→→→
 //! ```
 //!
 //! * Line 1 starts with `PathFileType`; its fourth field is the file's name (kept as
@@ -24,14 +24,16 @@
 //! * Line 5 names the coordinates `X1 Y1 Z1 X2 …` (each must start with X, Y, Z in turn).
 //! * Blank lines are skipped (there is usually one after line 5). Each further line is one frame:
 //!   frame number, time (seconds), then x, y, z per marker. Frame numbers must be consecutive;
-//!   the first gives [`Trial::first_frame`]. The time column must hold numbers but the trial's
+//!   the first gives [`Trial::first_frame`] (in a file without rows, `OrigDataStartFrame` does,
+//!   else 1). The time column must hold numbers but the trial's
 //!   times come from `DataRate`. Rows may end in extra empty fields (trailing tabs are common).
 //! * A missing marker is empty fields (or `NaN`). A marker with any coordinate missing is read
 //!   as missing in all three, the [`Trial`] convention (OpenSim does the same).
 //! * A `NumFrames` that disagrees with the rows is not an error: the rows win and
 //!   [`TrcWarning::NumFrames`] says so.
 //!
-//! [`write`] writes this layout with the rate, unit and first frame of the trial, a blank line
+//! [`write()`] writes this layout with the trial's rate (as `DataRate`, `CameraRate` and
+//! `OrigDataRate`), unit, number of frames and first frame (`OrigDataStartFrame`), a blank line
 //! after line 5, empty fields for missing markers, and every number as the shortest decimal
 //! that reads back to the same `f64`, so write → read gives the same trial to the last bit.
 //!
@@ -88,7 +90,10 @@ impl std::fmt::Display for TrcWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::NumFrames { header, rows } => {
-                write!(f, "line 3: NumFrames is {header} but the file has {rows} rows; the rows were read")
+                write!(
+                    f,
+                    "line 3: NumFrames is {header} but the file has {rows} rows; the rows were read"
+                )
             }
         }
     }
@@ -147,15 +152,25 @@ fn next_line<'a>(
     line: usize,
     expected: &str,
 ) -> Result<&'a str, TextError> {
-    let (n, l) = it
-        .next()
-        .ok_or_else(|| TextError::at(line, TextErrorKind::UnexpectedEnd { expected: expected.into() }))?;
+    let (n, l) = it.next().ok_or_else(|| {
+        TextError::at(
+            line,
+            TextErrorKind::UnexpectedEnd {
+                expected: expected.into(),
+            },
+        )
+    })?;
     text(l, n)
 }
 
 /// The non-empty tab-separated fields of a line, each with its 1-based field number.
 fn filled(line: &str) -> Vec<(usize, &str)> {
-    line.split('\t').map(str::trim).enumerate().filter(|(_, s)| !s.is_empty()).map(|(k, s)| (k + 1, s)).collect()
+    line.split('\t')
+        .map(str::trim)
+        .enumerate()
+        .filter(|(_, s)| !s.is_empty())
+        .map(|(k, s)| (k + 1, s))
+        .collect()
 }
 
 /// The values of lines 2–3 that the reader needs.
@@ -164,6 +179,8 @@ struct Header {
     num_frames: u64,
     num_markers: u64,
     unit: LengthUnit,
+    /// `OrigDataStartFrame`, when it is a frame number: the first frame of a file without rows.
+    orig_start: Option<u32>,
     pairs: Vec<(String, String)>,
 }
 
@@ -171,18 +188,34 @@ fn header(keys: &str, values: &str) -> Result<Header, TextError> {
     let keys = filled(keys);
     let values = filled(values);
     if values.len() != keys.len() {
-        return Err(TextError::at(3, TextErrorKind::FieldCount { expected: keys.len(), found: values.len() }));
+        return Err(TextError::at(
+            3,
+            TextErrorKind::FieldCount {
+                expected: keys.len(),
+                found: values.len(),
+            },
+        ));
     }
     let get = |key: &str| {
-        keys.iter().position(|(_, k)| k.eq_ignore_ascii_case(key)).map(|i| values[i]).ok_or_else(|| {
-            TextError::at(2, TextErrorKind::Header {
-                expected: format!("the key '{key}' (among {})", HEADER_KEYS.join(", ")),
-                found: shorten(&keys.iter().map(|(_, k)| *k).collect::<Vec<_>>().join(" ")),
+        keys.iter()
+            .position(|(_, k)| k.eq_ignore_ascii_case(key))
+            .map(|i| values[i])
+            .ok_or_else(|| {
+                TextError::at(
+                    2,
+                    TextErrorKind::Header {
+                        expected: format!("the key '{key}' (among {})", HEADER_KEYS.join(", ")),
+                        found: shorten(&keys.iter().map(|(_, k)| *k).collect::<Vec<_>>().join(" ")),
+                    },
+                )
             })
-        })
     };
     let invalid = |(field, v): (usize, &str), what: &str| {
-        TextError::at_field(3, field, TextErrorKind::Invalid(format!("{what}, found '{}'", shorten(v))))
+        TextError::at_field(
+            3,
+            field,
+            TextErrorKind::Invalid(format!("{what}, found '{}'", shorten(v))),
+        )
     };
     let rate = get("DataRate")?;
     let rate_hz = parse_number(rate.1.as_bytes())
@@ -190,30 +223,56 @@ fn header(keys: &str, values: &str) -> Result<Header, TextError> {
         .ok_or_else(|| invalid(rate, "DataRate must be a positive number of Hz"))?;
     let count = |key: &str| -> Result<u64, TextError> {
         let v = get(key)?;
-        parse_number(v.1.as_bytes()).and_then(as_whole).ok_or_else(|| invalid(v, &format!("{key} must be a whole number")))
+        parse_number(v.1.as_bytes())
+            .and_then(as_whole)
+            .ok_or_else(|| invalid(v, &format!("{key} must be a whole number")))
     };
     let num_frames = count("NumFrames")?;
     let num_markers = count("NumMarkers")?;
     let units = get("Units")?;
-    let unit = LengthUnit::parse(units.1).ok_or_else(|| invalid(units, "Units must be 'mm' or 'm'"))?;
-    let pairs = keys.iter().zip(&values).map(|((_, k), (_, v))| ((*k).to_owned(), (*v).to_owned())).collect();
-    Ok(Header { rate_hz, num_frames, num_markers, unit, pairs })
+    let unit =
+        LengthUnit::parse(units.1).ok_or_else(|| invalid(units, "Units must be 'mm' or 'm'"))?;
+    let orig_start = get("OrigDataStartFrame")
+        .ok()
+        .and_then(|(_, v)| parse_number(v.as_bytes()))
+        .and_then(as_whole)
+        .and_then(|v| u32::try_from(v).ok());
+    let pairs = keys
+        .iter()
+        .zip(&values)
+        .map(|((_, k), (_, v))| ((*k).to_owned(), (*v).to_owned()))
+        .collect();
+    Ok(Header {
+        rate_hz,
+        num_frames,
+        num_markers,
+        unit,
+        orig_start,
+        pairs,
+    })
 }
 
 fn marker_labels(line: &str, num_markers: u64) -> Result<Vec<String>, TrcError> {
     let cols = filled(line);
     let expect = |k: usize, want: &str| match cols.get(k) {
         Some((_, s)) if s.eq_ignore_ascii_case(want) => Ok(()),
-        found => Err(TextError::at_field(4, found.map_or(k + 1, |f| f.0), TextErrorKind::Header {
-            expected: format!("'{want}'"),
-            found: shorten(found.map_or("", |f| f.1)),
-        })),
+        found => Err(TextError::at_field(
+            4,
+            found.map_or(k + 1, |f| f.0),
+            TextErrorKind::Header {
+                expected: format!("'{want}'"),
+                found: shorten(found.map_or("", |f| f.1)),
+            },
+        )),
     };
     expect(0, "Frame#")?;
     expect(1, "Time")?;
     let labels: Vec<String> = cols[2..].iter().map(|(_, s)| (*s).to_owned()).collect();
     if labels.len() as u64 != num_markers {
-        return Err(TrcError::MarkerCount { num_markers, labels: labels.len() });
+        return Err(TrcError::MarkerCount {
+            num_markers,
+            labels: labels.len(),
+        });
     }
     Ok(labels)
 }
@@ -224,13 +283,18 @@ fn coordinate_names(line: &str, n: usize, markers: usize) -> Result<(), TextErro
         let letter = ['X', 'Y', 'Z'][k % 3];
         let want = format!("{letter}{}", k / 3 + 1);
         match cols.get(k) {
-            Some((_, s)) if s.starts_with(letter) || s.starts_with(letter.to_ascii_lowercase()) => {}
+            Some((_, s)) if s.starts_with(letter) || s.starts_with(letter.to_ascii_lowercase()) => {
+            }
             found => {
                 let field = found.map_or_else(|| cols.last().map_or(1, |f| f.0 + 1), |f| f.0);
-                return Err(TextError::at_field(n, field, TextErrorKind::Header {
-                    expected: format!("'{want}'"),
-                    found: shorten(found.map_or("", |f| f.1)),
-                }));
+                return Err(TextError::at_field(
+                    n,
+                    field,
+                    TextErrorKind::Header {
+                        expected: format!("'{want}'"),
+                        found: shorten(found.map_or("", |f| f.1)),
+                    },
+                ));
             }
         }
     }
@@ -261,13 +325,27 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
     let mut it = lines(strip_bom(bytes));
     let first = next_line(&mut it, 1, "'PathFileType' on line 1")?;
     if first.split_whitespace().next() != Some("PathFileType") {
-        return Err(TextError::at(1, TextErrorKind::Header { expected: "'PathFileType'".into(), found: shorten(first) }).into());
+        return Err(TextError::at(
+            1,
+            TextErrorKind::Header {
+                expected: "'PathFileType'".into(),
+                found: shorten(first),
+            },
+        )
+        .into());
     }
     let file_name = first.split('\t').nth(3).unwrap_or("").trim().to_owned();
     let keys = next_line(&mut it, 2, "the header keys on line 2")?;
     let values = next_line(&mut it, 3, "the header values on line 3")?;
     let head = header(keys, values)?;
-    let labels = marker_labels(next_line(&mut it, 4, "'Frame#', 'Time' and the marker labels on line 4")?, head.num_markers)?;
+    let labels = marker_labels(
+        next_line(
+            &mut it,
+            4,
+            "'Frame#', 'Time' and the marker labels on line 4",
+        )?,
+        head.num_markers,
+    )?;
     let markers = labels.len();
     coordinate_names(next_line(&mut it, 5, "'X1 Y1 Z1 …' on line 5")?, 5, markers)?;
 
@@ -282,7 +360,13 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
         let mut f = Fields::new(l, b'\t', n);
         let number = |f: &mut Fields<'_>| match f.next_number() {
             Some(v) => v,
-            None => Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: f.field() })),
+            None => Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: f.field(),
+                },
+            )),
         };
         frames.check(number(&mut f)?, n, 1)?;
         number(&mut f)?; // time: a number, unused (the rate gives times)
@@ -295,16 +379,32 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
             }
         }
         if let Some(last) = f.last_filled() {
-            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: last }).into());
+            return Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: last,
+                },
+            )
+            .into());
         }
         rows += 1;
     }
     let mut warnings = Vec::new();
     if head.num_frames != rows as u64 {
-        warnings.push(TrcWarning::NumFrames { header: head.num_frames, rows });
+        warnings.push(TrcWarning::NumFrames {
+            header: head.num_frames,
+            rows,
+        });
     }
-    let trial = Trial::new(labels, head.rate_hz, head.unit, positions)?.with_first_frame(frames.first().unwrap_or(1));
-    Ok(TrcFile { trial, file_name, header: head.pairs, warnings })
+    let trial = Trial::new(labels, head.rate_hz, head.unit, positions)?
+        .with_first_frame(frames.first().or(head.orig_start).unwrap_or(1));
+    Ok(TrcFile {
+        trial,
+        file_name,
+        header: head.pairs,
+        warnings,
+    })
 }
 
 /// Writes a trial as TRC (the layout in the [module docs](self)), with `file_name` in line 1.

@@ -72,17 +72,19 @@ pub(crate) fn point_labels(
 ) -> Vec<String> {
     let mut labels = numbered_strings(params, "POINT", "LABELS", n, warnings);
     labels.resize(n, String::new());
-    let mut seen: HashSet<String> = HashSet::with_capacity(n);
+    // Replacements avoid every label the file uses, also those of later points.
+    let mut taken: HashSet<String> = labels.iter().filter(|l| !l.is_empty()).cloned().collect();
+    let mut kept: HashSet<String> = HashSet::with_capacity(n);
     for (index, label) in labels.iter_mut().enumerate() {
-        if !label.is_empty() && seen.insert(label.clone()) {
+        if !label.is_empty() && kept.insert(label.clone()) {
             continue;
         }
         let renamed = if label.is_empty() {
-            unused(&seen, format!("POINT{}", index + 1), true)
+            unused(&taken, format!("POINT{}", index + 1), true)
         } else {
-            unused(&seen, label.clone(), false)
+            unused(&taken, label.clone(), false)
         };
-        seen.insert(renamed.clone());
+        taken.insert(renamed.clone());
         let original = std::mem::replace(label, renamed.clone());
         warnings.push(C3dWarning::LabelReplaced {
             index,

@@ -81,8 +81,8 @@ pub(crate) fn resolve(
     let claims = frame_claims(header, params, warnings);
     let values_per_frame = 4 * points as u64 + (analog_channels * analog_samples) as u64;
     let frame_bytes = |s: Storage| values_per_frame * s.value_bytes();
-    let fits = |s: Storage| pick_frames(&claims, frame_bytes(s), available).is_ok();
-    let (storage, scale) = storage_and_scale(header, params, fits, warnings)?;
+    let grade = |s: Storage| grade(&claims, frame_bytes(s), available);
+    let (storage, scale) = storage_and_scale(header, params, grade, warnings)?;
     let frames = match pick_frames(&claims, frame_bytes(storage), available) {
         Ok((frames, disagree)) => {
             if disagree {
@@ -459,11 +459,8 @@ fn pick_frames(
     let mut distinct: Vec<u64> = claims.iter().map(|c| c.frames).collect();
     distinct.sort_unstable();
     distinct.dedup();
-    let fits = |n: u64| n.checked_mul(frame_bytes).is_some_and(|b| b <= available);
-    let blocks = |b: u64| b.div_ceil(BLOCK as u64);
-    let consistent = |n: u64| {
-        fits(n) && (available / frame_bytes == n || blocks(n * frame_bytes) == blocks(available))
-    };
+    let fits = |n: u64| fits(n, frame_bytes, available);
+    let consistent = |n: u64| consistent(n, frame_bytes, available);
     match distinct[..] {
         [] => Err(Pick::None),
         [n] if fits(n) => Ok((n, false)),
@@ -484,12 +481,36 @@ fn pick_frames(
     }
 }
 
+/// Whether `n` frames fit the data.
+fn fits(n: u64, frame_bytes: u64, available: u64) -> bool {
+    n.checked_mul(frame_bytes).is_some_and(|b| b <= available)
+}
+
+/// Whether the data size is consistent with `n` frames: they fit, and no further frame does
+/// or they take as many 512-byte blocks as the data.
+fn consistent(n: u64, frame_bytes: u64, available: u64) -> bool {
+    let blocks = |b: u64| b.div_ceil(BLOCK as u64);
+    fits(n, frame_bytes, available)
+        && (available / frame_bytes == n || blocks(n * frame_bytes) == blocks(available))
+}
+
+/// How well a frame size explains the data: 2 if a frame count is picked and the data size is
+/// consistent with it, 1 if one is picked that merely fits, 0 if none.
+fn grade(claims: &[FrameCount], frame_bytes: u64, available: u64) -> u8 {
+    match pick_frames(claims, frame_bytes, available) {
+        Ok((n, _)) if consistent(n, frame_bytes, available) => 2,
+        Ok(_) => 1,
+        Err(_) => 0,
+    }
+}
+
 /// Storage (from the sign of the scale) and |scale|. `POINT:SCALE` is preferred; if it and
-/// the header disagree in sign, the storage with which the data size fits a frame count wins.
+/// the header disagree in sign, the storage whose frame size explains the data better wins
+/// (see [`grade`]).
 fn storage_and_scale(
     header: &Header,
     params: &Parameters,
-    fits: impl Fn(Storage) -> bool,
+    grade: impl Fn(Storage) -> u8,
     warnings: &mut Vec<C3dWarning>,
 ) -> Result<(Storage, f64), C3dError> {
     let usable = |s: f64| s.is_finite() && s != 0.0;
@@ -512,16 +533,16 @@ fn storage_and_scale(
             }
             p
         }
-        (Some(p), Some(h)) => match (fits(storage(p)), fits(storage(h))) {
-            (true, false) => p,
-            (false, true) => h,
-            _ => {
+        (Some(p), Some(h)) => match grade(storage(p)).cmp(&grade(storage(h))) {
+            std::cmp::Ordering::Greater => p,
+            std::cmp::Ordering::Less => h,
+            std::cmp::Ordering::Equal => {
                 return Err(C3dError::Inconsistent {
                     group: "POINT",
                     parameter: "SCALE",
                     detail: format!(
                         "POINT:SCALE is {p} but the header scale is {h}: integer or float \
-                         storage cannot be told from the data size"
+                         storage is not settled by the data size"
                     ),
                 });
             }

@@ -6,7 +6,7 @@
 //! and for a parameter `[type: i8 (−1 char, 1 byte, 2 int16, 4 real)] [dimension count: u8]
 //! [dimensions: u8 each] [data] [description length: u8] [description]`.
 
-use super::processor::{Processor, bytes2, bytes4};
+use super::processor::{Processor, bytes2};
 use super::{C3dError, C3dWarning};
 
 /// All groups of a file's parameter section, in file order. Names are compared ignoring

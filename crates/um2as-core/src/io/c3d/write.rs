@@ -239,8 +239,15 @@ fn header(plan: &Plan<'_>, parameter_blocks: usize) -> [u8; HEADER_LEN] {
     let mut word = |at: usize, v: u16| h[at..at + 2].copy_from_slice(&v.to_le_bytes());
     word(at::POINTS, plan.markers);
     word(at::ANALOG_TOTAL, plan.analog_per_frame as u16);
-    word(at::FIRST_FRAME, plan.first.min(65535) as u16);
-    word(at::LAST_FRAME, plan.last.min(65535) as u16);
+    let first = plan.first.min(65535) as u16;
+    // No frames: last = first − 1, so the header claims 0 (from frame 0 it cannot).
+    let last = if plan.frames == 0 {
+        first.saturating_sub(1)
+    } else {
+        plan.last.min(65535) as u16
+    };
+    word(at::FIRST_FRAME, first);
+    word(at::LAST_FRAME, last);
     word(at::DATA_BLOCK, (2 + parameter_blocks) as u16);
     word(at::ANALOG_SAMPLES, plan.samples as u16);
     word(at::EVENT_KEY, EVENT_KEY);

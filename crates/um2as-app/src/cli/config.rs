@@ -1,0 +1,205 @@
+//! Validated configuration: the parsed arguments checked and resolved (formats from
+//! extensions, models loaded, outputs that would overwrite an input refused) before any work.
+
+use super::args::{self, Cli, Command, FormatArg, UnitArg};
+use super::error::CliError;
+use super::models::{self, ModelChoice};
+use crate::files::{ANGLE_EXTENSIONS, AngleFormat, FileError, TrialFormat, refuse_overwrite, same_file};
+use std::path::{Path, PathBuf};
+use um2as_core::euler::Sequence;
+use um2as_core::units::LengthUnit;
+
+/// What the binary was asked to do.
+#[derive(Debug)]
+pub enum Invocation {
+    /// Open the app, on a trial or (`None`) on the demo trial.
+    App(Option<PathBuf>),
+    /// Run a command.
+    Run(Config),
+}
+
+/// A command, validated.
+#[derive(Debug)]
+pub enum Config {
+    /// `um2as info`.
+    Info(InfoConfig),
+    /// `um2as angles`.
+    Angles(AnglesConfig),
+    /// `um2as convert`.
+    Convert(ConvertConfig),
+    /// `um2as calibrate`.
+    Calibrate(CalibrateConfig),
+    /// `um2as reconstruct`.
+    Reconstruct(ReconstructConfig),
+    /// `um2as batch`.
+    Batch(BatchConfig),
+}
+
+/// `um2as info`.
+#[derive(Debug)]
+pub struct InfoConfig {
+    /// The trial.
+    pub file: PathBuf,
+}
+
+/// `um2as angles`.
+#[derive(Debug)]
+pub struct AnglesConfig {
+    /// The trial.
+    pub file: PathBuf,
+    /// The output file; `None` for standard output.
+    pub output: Option<PathBuf>,
+    /// The output format.
+    pub format: AngleFormat,
+    /// The model.
+    pub model: ModelChoice,
+    /// `--joints`, as given.
+    pub joints: Option<Vec<String>>,
+    /// `--sequence`.
+    pub sequence: Option<Sequence>,
+}
+
+/// `um2as convert`.
+#[derive(Debug)]
+pub struct ConvertConfig {
+    /// The trial to read.
+    pub input: PathBuf,
+    /// The trial to write.
+    pub output: PathBuf,
+}
+
+/// `um2as calibrate`.
+#[derive(Debug)]
+pub struct CalibrateConfig {
+    /// 3-D control points.
+    pub points3d: PathBuf,
+    /// 2-D image points.
+    pub points2d: PathBuf,
+    /// The camera file to write.
+    pub output: PathBuf,
+}
+
+/// `um2as reconstruct`.
+#[derive(Debug)]
+pub struct ReconstructConfig {
+    /// (camera file, views file) per camera.
+    pub cameras: Vec<(PathBuf, PathBuf)>,
+    /// The trial to write.
+    pub output: PathBuf,
+    /// The trial's length unit.
+    pub unit: LengthUnit,
+}
+
+/// `um2as batch`.
+#[derive(Debug)]
+pub struct BatchConfig {
+    /// The folder of trials.
+    pub dir: PathBuf,
+    /// The folder for the angle files.
+    pub out_dir: PathBuf,
+    /// The model.
+    pub model: ModelChoice,
+    /// Trials at once; `None` for one per core.
+    pub jobs: Option<usize>,
+}
+
+impl Invocation {
+    /// Validates parsed arguments.
+    ///
+    /// # Errors
+    /// [`CliError`] for arguments that do not fit together or name unusable files.
+    pub fn from_cli(cli: Cli) -> Result<Self, CliError> {
+        let Some(command) = cli.command else {
+            if let Some(f) = &cli.file
+                && !f.is_file()
+            {
+                let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
+                return Err(FileError::Io { path: f.clone(), source }.into());
+            }
+            return Ok(Self::App(cli.file));
+        };
+        Ok(Self::Run(match command {
+            Command::Info(a) => Config::Info(InfoConfig { file: trial_input(a.file)? }),
+            Command::Angles(a) => Config::Angles(angles(a)?),
+            Command::Convert(a) => Config::Convert(convert(a)?),
+            Command::Calibrate(a) => Config::Calibrate(calibrate(a)?),
+            Command::Reconstruct(a) => Config::Reconstruct(reconstruct(a)?),
+            Command::Batch(a) => Config::Batch(batch(a)?),
+        }))
+    }
+}
+
+/// A trial input: its extension must name a format.
+fn trial_input(path: PathBuf) -> Result<PathBuf, CliError> {
+    TrialFormat::require(&path)?;
+    Ok(path)
+}
+
+fn angles(a: args::AnglesArgs) -> Result<AnglesConfig, CliError> {
+    let file = trial_input(a.file)?;
+    let format = match (a.format, &a.output) {
+        (Some(FormatArg::Csv), _) | (None, None) => AngleFormat::Csv,
+        (Some(FormatArg::Um2as), _) => AngleFormat::Um2as,
+        (Some(FormatArg::Mot), _) => AngleFormat::Mot,
+        (None, Some(out)) => AngleFormat::of(out).ok_or_else(|| FileError::UnknownFormat {
+            path: out.clone(),
+            expected: ANGLE_EXTENSIONS,
+        })?,
+    };
+    if let Some(out) = &a.output {
+        refuse_overwrite(out, &[&file])?;
+    }
+    let model = ModelChoice::from_arg(a.model.as_deref())?;
+    if let ModelChoice::Given(m) = &model {
+        models::select(m.clone(), a.joints.as_deref(), a.sequence)?;
+    }
+    Ok(AnglesConfig { file, output: a.output, format, model, joints: a.joints, sequence: a.sequence })
+}
+
+fn convert(a: args::ConvertArgs) -> Result<ConvertConfig, CliError> {
+    let input = trial_input(a.file)?;
+    TrialFormat::require(&a.output)?;
+    refuse_overwrite(&a.output, &[&input])?;
+    Ok(ConvertConfig { input, output: a.output })
+}
+
+fn calibrate(a: args::CalibrateArgs) -> Result<CalibrateConfig, CliError> {
+    refuse_overwrite(&a.output, &[&a.points3d, &a.points2d])?;
+    Ok(CalibrateConfig { points3d: a.points3d, points2d: a.points2d, output: a.output })
+}
+
+fn reconstruct(a: args::ReconstructArgs) -> Result<ReconstructConfig, CliError> {
+    if a.camera.len() != a.views.len() {
+        return Err(CliError::invalid(format!(
+            "{} --camera for {} --points2d: give one camera file per views file, in the same order",
+            a.camera.len(),
+            a.views.len()
+        )));
+    }
+    if a.camera.len() < 2 {
+        return Err(CliError::invalid("reconstruction needs at least 2 cameras (--camera C1 --points2d V1 --camera C2 --points2d V2)"));
+    }
+    TrialFormat::require(&a.output)?;
+    let inputs: Vec<&Path> = a.camera.iter().chain(&a.views).map(PathBuf::as_path).collect();
+    refuse_overwrite(&a.output, &inputs)?;
+    let unit = match a.unit {
+        UnitArg::Mm => LengthUnit::Millimetre,
+        UnitArg::M => LengthUnit::Metre,
+    };
+    Ok(ReconstructConfig { cameras: a.camera.into_iter().zip(a.views).collect(), output: a.output, unit })
+}
+
+fn batch(a: args::BatchArgs) -> Result<BatchConfig, CliError> {
+    if !a.dir.is_dir() {
+        let source = std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder");
+        return Err(FileError::Io { path: a.dir, source }.into());
+    }
+    if same_file(&a.dir, &a.output) {
+        return Err(CliError::invalid(format!(
+            "{}: the output folder is the input folder; choose another, so that no trial is overwritten",
+            a.output.display()
+        )));
+    }
+    let model = ModelChoice::from_arg(a.model.as_deref())?;
+    Ok(BatchConfig { dir: a.dir, out_dir: a.output, model, jobs: a.jobs.map(usize::from) })
+}

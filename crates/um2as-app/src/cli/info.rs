@@ -1,0 +1,67 @@
+//! `um2as info FILE`: what a trial holds.
+
+use super::config::InfoConfig;
+use super::error::CliError;
+use crate::files::{self, TrialFormat};
+use std::io::Write;
+use um2as_core::model::builtin;
+use um2as_core::trial::Trial;
+
+/// Prints the format, markers, frames, rate, units, the built-in models the trial fits, the
+/// reader's warnings, and per marker the missing frames and the gaps.
+///
+/// # Errors
+/// [`CliError`] when the file cannot be read, or standard output fails.
+pub fn run(config: &InfoConfig, out: &mut dyn Write) -> Result<(), CliError> {
+    let loaded = files::load_trial_with_warnings(&config.file)?;
+    write_info(&config.file, loaded.format, &loaded.trial, &loaded.warnings, out).map_err(CliError::Stdout)
+}
+
+fn write_info(
+    path: &std::path::Path,
+    format: TrialFormat,
+    t: &Trial,
+    warnings: &[String],
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    let frames = t.frames();
+    let first = u64::from(t.first_frame());
+    writeln!(out, "file:     {}", path.display())?;
+    writeln!(out, "format:   {}", format.name())?;
+    writeln!(out, "markers:  {}", t.markers())?;
+    if frames == 0 {
+        writeln!(out, "frames:   0")?;
+    } else {
+        writeln!(out, "frames:   {frames} (numbered {first} to {})", first + frames as u64 - 1)?;
+    }
+    writeln!(out, "rate:     {} Hz", t.rate_hz())?;
+    writeln!(out, "duration: {} s", frames as f64 / t.rate_hz())?;
+    writeln!(out, "units:    {}", t.unit().symbol())?;
+    let fits: Vec<&str> = builtin::NAMES
+        .into_iter()
+        .filter(|n| builtin::by_name(n).is_some_and(|m| m.marker_labels().iter().all(|l| t.index_of(l).is_some())))
+        .collect();
+    writeln!(out, "models:   {}", if fits.is_empty() { "none of the built-in models".to_owned() } else { fits.join(", ") })?;
+    for w in warnings {
+        writeln!(out, "warning:  {w}")?;
+    }
+    let width = t.labels().iter().map(|l| l.chars().count()).max().unwrap_or(0).max(6);
+    writeln!(out, "{:<width$}  {:>8}  {:>5}", "marker", "missing", "gaps")?;
+    for (m, label) in t.labels().iter().enumerate() {
+        let (missing, gaps) = missing_and_gaps(t, m);
+        writeln!(out, "{label:<width$}  {missing:>8}  {gaps:>5}")?;
+    }
+    Ok(())
+}
+
+/// Missing frames and gaps (runs of missing frames) of one marker, in one pass.
+fn missing_and_gaps(t: &Trial, marker: usize) -> (usize, usize) {
+    let (mut missing, mut gaps, mut inside) = (0, 0, false);
+    for f in 0..t.frames() {
+        let m = t.position(f, marker)[0].is_nan();
+        missing += usize::from(m);
+        gaps += usize::from(m && !inside);
+        inside = m;
+    }
+    (missing, gaps)
+}

@@ -1,0 +1,178 @@
+//! Applying the user's [`Command`]s, after the UI pass.
+
+use super::app::{App, demo_session};
+use super::command::{Command, ExportRegion};
+use super::model_pick::ModelFit;
+use super::path_dialog::{PathDialog, PathPurpose};
+use super::session::{Session, Source};
+use super::status::Tone;
+use crate::files::{self, AngleFormat};
+use std::path::{Path, PathBuf};
+use um2as_core::dofs::Dofs;
+use um2as_core::model::builtin;
+
+impl App {
+    /// Applies one command.
+    pub(super) fn apply(&mut self, command: Command) {
+        match command {
+            Command::Open(path) => self.open(&path),
+            Command::OpenDemo => {
+                self.install(demo_session(), false);
+                self.status.set(Tone::Info, "Opened the demo trial");
+                self.set_title();
+            }
+            Command::AskPath(purpose) => {
+                self.path_dialog = Some(PathDialog { purpose, text: self.default_path(purpose) });
+            }
+            Command::ShowJoints(open) => self.joints_open = open,
+            Command::SaveAngles { path, format } => self.save_angles(&path, format),
+            Command::ExportPng { path, region } => self.export_png(path, region),
+            Command::ClearRecent => self.settings.recent.clear(),
+            Command::Exit => {
+                if let Some(ctx) = &self.ctx {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            }
+            Command::Calculate => self.start_calculate(),
+            Command::CancelCalculate => {
+                if self.job.take().is_some() {
+                    self.status.set(Tone::Info, "Calculation cancelled");
+                }
+            }
+            Command::TogglePlay => self.playback.toggle(),
+            Command::Play => self.playback.play(),
+            Command::Pause => self.playback.pause(),
+            Command::Step(by) => self.playback.step(by),
+            Command::Seek(frame) => self.playback.seek(frame),
+            Command::SetSpeed(speed) => self.settings.playback.speed = speed,
+            Command::SetLooping(on) => self.settings.playback.looping = on,
+            Command::PlotJoint { id, on } => {
+                let analysed = self.session.as_ref().and_then(|s| s.analysed.clone());
+                self.settings.plot.set_joint(analysed.as_ref().map(|a| &a.table), &id, on);
+            }
+            Command::PlotRotation { rotation, on } => self.settings.plot.rotations[rotation % 3] = on,
+            Command::SetXAxis(axis) => self.settings.plot.x_axis = axis,
+            Command::PlotFlags(on) => self.settings.plot.flags = on,
+            Command::ClearPlot => self.settings.plot.clear(),
+            choice => self.apply_choice(choice),
+        }
+    }
+
+    /// The commands that edit the model and the joint choice.
+    fn apply_choice(&mut self, command: Command) {
+        let Some(s) = &mut self.session else { return };
+        match command {
+            Command::SetModel(name) => match builtin::by_name(&name) {
+                Some(model) => {
+                    let fit = ModelFit::of(&model, &s.trial);
+                    s.set_model(model);
+                    self.job = None;
+                    let note = if fit.missing.is_empty() { String::new() } else { format!("; {}", fit.describe(6)) };
+                    self.status.set(Tone::Info, format!("Model {name}{note}"));
+                }
+                None => self.status.set(Tone::Error, format!("There is no built-in model '{name}'")),
+            },
+            Command::SetJoint { joint, on } => {
+                if let Some(p) = s.choice.joints.get_mut(joint) {
+                    p.on = on;
+                }
+            }
+            Command::SetRotation { joint, rotation, on } => {
+                if let Some(p) = s.choice.joints.get_mut(joint) {
+                    let mut dofs = p.dofs.to_array();
+                    dofs[rotation % 3] = on;
+                    p.dofs = Dofs::from_array(dofs);
+                }
+            }
+            Command::SetAllJoints(on) => s.choice.joints.iter_mut().for_each(|p| p.on = on),
+            Command::SetFrames(range) => s.choice.frames = range,
+            _ => {}
+        }
+    }
+
+    /// Opens a trial file; on failure the open trial stays and the status bar says why.
+    fn open(&mut self, path: &Path) {
+        match files::load_trial_with_warnings(path) {
+            Ok(loaded) => {
+                let session = Session::new(Source::File(path.to_owned()), loaded.trial, None);
+                let mut text = format!("Opened {}", session.name());
+                let mut tone = Tone::Info;
+                if session.model.is_none() {
+                    tone = Tone::Warning;
+                    let fits: Vec<String> = session.fits.iter().map(|f| f.describe(4)).collect();
+                    text = format!("{text}; no built-in model fits: {}", fits.join("; "));
+                }
+                if let Some(w) = loaded.warnings.first() {
+                    text = format!("{text}; {} reader warning(s), first: {w}", loaded.warnings.len());
+                }
+                self.install(session, true);
+                self.settings.recent.add(path);
+                self.status.set(tone, text);
+                self.set_title();
+            }
+            Err(e) => {
+                let kept = if self.session.is_some() { " (the open trial is kept)" } else { "" };
+                self.status.set(Tone::Error, format!("Could not open the file: {e}{kept}"));
+            }
+        }
+    }
+
+    fn set_title(&self) {
+        if let (Some(ctx), Some(s)) = (&self.ctx, &self.session) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(format!("um2as — {}", s.name())));
+        }
+    }
+
+    fn inputs(&self) -> Vec<PathBuf> {
+        self.session.as_ref().and_then(Session::path).map(Path::to_owned).into_iter().collect()
+    }
+
+    fn save_angles(&mut self, path: &Path, format: AngleFormat) {
+        let Some(s) = &self.session else { return };
+        let Some(a) = &s.analysed else {
+            self.status.set(Tone::Warning, "Nothing to save: Calculate first");
+            return;
+        };
+        let inputs = self.inputs();
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let first = s.trial.first_frame();
+        let name = files::storage_name(path);
+        match files::write_atomically(path, &inputs, |w| files::write_angles(&a.table, first, format, &name, w)) {
+            Ok(()) => self.status.set(Tone::Info, format!("Saved {}", path.display())),
+            Err(e) => self.status.set(Tone::Error, format!("Could not save: {e}")),
+        }
+    }
+
+    fn export_png(&mut self, path: PathBuf, region: ExportRegion) {
+        let rect = match region {
+            ExportRegion::Plot => self.rects.plot,
+            ExportRegion::View => self.rects.view,
+        };
+        let ppp = self.ctx.as_ref().map_or(1.0, egui::Context::pixels_per_point);
+        let inputs = self.inputs();
+        self.exports.request(path, rect, ppp, inputs);
+    }
+
+    /// A starting path for the dialog: beside the open trial, named after it.
+    fn default_path(&self, purpose: PathPurpose) -> String {
+        let trial = self.session.as_ref().and_then(Session::path);
+        let stem = trial.and_then(Path::file_stem).map_or_else(|| "demo".into(), |s| s.to_string_lossy().into_owned());
+        let dir = match (purpose, trial) {
+            (PathPurpose::Open, _) => self.settings.recent.iter().next().and_then(Path::parent),
+            (_, Some(t)) => t.parent(),
+            (_, None) => None,
+        };
+        let name = match purpose {
+            PathPurpose::Open => String::new(),
+            PathPurpose::SaveAngles(AngleFormat::Csv) => format!("{stem}_angles.csv"),
+            PathPurpose::SaveAngles(AngleFormat::Mot) => format!("{stem}_angles.mot"),
+            PathPurpose::SaveAngles(_) => format!("{stem}_angles.ang"),
+            PathPurpose::Export(ExportRegion::Plot) => format!("{stem}_plot.png"),
+            PathPurpose::Export(ExportRegion::View) => format!("{stem}_view.png"),
+        };
+        match dir.filter(|d| !d.as_os_str().is_empty()) {
+            Some(d) => format!("{}{}{name}", d.display(), std::path::MAIN_SEPARATOR),
+            None => name,
+        }
+    }
+}

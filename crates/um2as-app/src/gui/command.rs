@@ -1,0 +1,107 @@
+//! User actions: collected while the UI is drawn, applied after it ([`super::App`]).
+
+use super::path_dialog::PathPurpose;
+use super::plot_settings::XAxis;
+use crate::files::AngleFormat;
+use std::ops::Range;
+use std::path::PathBuf;
+
+/// Which part of the window a PNG export captures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportRegion {
+    /// The angle plots.
+    Plot,
+    /// The 3-D view and the anatomical panels.
+    View,
+}
+
+/// One user action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Open a trial file (the current one stays if it cannot be read).
+    Open(PathBuf),
+    /// Open the built-in demo trial.
+    OpenDemo,
+    /// Show the path dialog for a purpose.
+    AskPath(PathPurpose),
+    /// Show or hide the joint dialog.
+    ShowJoints(bool),
+    /// Write the angles to a file.
+    SaveAngles {
+        /// Destination.
+        path: PathBuf,
+        /// Format.
+        format: AngleFormat,
+    },
+    /// Write part of the window as a PNG image.
+    ExportPng {
+        /// Destination.
+        path: PathBuf,
+        /// What to capture.
+        region: ExportRegion,
+    },
+    /// Forget the recent files.
+    ClearRecent,
+    /// Close the window.
+    Exit,
+    /// Use a built-in model (by name).
+    SetModel(String),
+    /// Choose a joint (by index in the model) or not.
+    SetJoint {
+        /// Index in the model's joints.
+        joint: usize,
+        /// Chosen.
+        on: bool,
+    },
+    /// Choose a rotation of a joint or not.
+    SetRotation {
+        /// Index in the model's joints.
+        joint: usize,
+        /// 0 = φ, 1 = θ, 2 = ψ.
+        rotation: usize,
+        /// Chosen.
+        on: bool,
+    },
+    /// Choose every joint, or none.
+    SetAllJoints(bool),
+    /// Frames to analyse (0-based indices), `None` for all.
+    SetFrames(Option<Range<usize>>),
+    /// Compute the chosen angles (in the background).
+    Calculate,
+    /// Drop the calculation in progress.
+    CancelCalculate,
+    /// Play or pause.
+    TogglePlay,
+    /// Pause.
+    Pause,
+    /// Play.
+    Play,
+    /// Pause and move by frames.
+    Step(i64),
+    /// Show a frame (0-based index).
+    Seek(usize),
+    /// Playback speed.
+    SetSpeed(f64),
+    /// Loop at the end.
+    SetLooping(bool),
+    /// Plot a joint (by id) or not.
+    PlotJoint {
+        /// Joint id.
+        id: String,
+        /// Plotted.
+        on: bool,
+    },
+    /// Plot a rotation or not.
+    PlotRotation {
+        /// 0 = φ, 1 = θ, 2 = ψ.
+        rotation: usize,
+        /// Plotted.
+        on: bool,
+    },
+    /// Frame numbers or seconds on the x axis.
+    SetXAxis(XAxis),
+    /// Shade flagged frames or not.
+    PlotFlags(bool),
+    /// Plot nothing.
+    ClearPlot,
+}

@@ -1,0 +1,111 @@
+//! The window's layout: menu bar, status bar, transport bar, the plots on the right, the
+//! stick-figure views in the middle, and the dialogs.
+
+use super::app::App;
+use super::command::Command;
+use super::joints_ui::{JointsView, joints_ui};
+use super::menu_ui::{MenuView, menu_ui};
+use super::path_dialog::path_dialog_ui;
+use super::playback_ui::{TransportView, playback_ui};
+use super::plot_ui::{PlotView, plot_ui};
+use super::readiness::readiness;
+use super::status::{StatusView, status_ui};
+use super::view_ui::{Framing, views_ui};
+use egui::{CentralPanel, Panel};
+
+impl App {
+    /// Draws every panel and dialog, pushing the user's actions to `out`.
+    pub(super) fn main_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+        let menu = MenuView {
+            recent: &self.settings.recent,
+            table: self.session.as_ref().and_then(|s| s.analysed.as_deref()).map(|a| &a.table),
+            has_trial: self.session.is_some(),
+            model: self.session.as_ref().and_then(|s| s.model.as_deref()).map(|m| m.name.as_str()),
+            busy: self.job.is_some(),
+            plot: &self.settings.plot,
+        };
+        Panel::top("menu bar").show(ui, |ui| menu_ui(ui, &menu, &mut self.settings.view, out));
+        let missing = readiness(self.session.as_ref());
+        let status = StatusView { missing: &missing, busy: self.job.is_some(), about: self.about() };
+        Panel::bottom("status bar").show(ui, |ui| status_ui(ui, &self.status, &status));
+        Panel::bottom("transport").show(ui, |ui| playback_ui(ui, &self.transport(), out));
+        let width = ui.available_width();
+        Panel::right("plots").resizable(true).default_size(width * 0.42).min_size(220.0).show(ui, |ui| {
+            self.rects.plot = ui.max_rect();
+            self.plots_ui(ui, out);
+        });
+        CentralPanel::default().show(ui, |ui| self.views_ui(ui));
+        self.dialogs_ui(ui.ctx(), out);
+    }
+
+    fn about(&self) -> String {
+        let Some(s) = &self.session else { return "no trial".into() };
+        let model = s.model.as_deref().map_or("no model", |m| m.name.as_str());
+        let t = &s.trial;
+        format!("{} · {model} · {} markers · {} frames at {} Hz", s.name(), t.markers(), t.frames(), t.rate_hz())
+    }
+
+    fn transport(&self) -> TransportView {
+        let frame = self.playback.frame();
+        let (number, time) = self.session.as_ref().map_or((0, 0.0), |s| (s.frame_number(frame), s.trial.time(frame)));
+        TransportView {
+            frame,
+            frames: self.playback.frames(),
+            frame_number: number,
+            time,
+            playing: self.playback.is_playing(),
+            settings: self.settings.playback,
+        }
+    }
+
+    fn plots_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+        ui.horizontal(|ui| {
+            ui.heading("Joint angles");
+            if self.settings.plot.flags {
+                ui.weak("shaded: grey = angles missing, orange = near gimbal lock");
+            }
+        });
+        let Some(s) = &self.session else {
+            self.plotted.clear();
+            ui.weak("Open a trial (File menu, or drop a file on the window).");
+            return;
+        };
+        let Some(analysed) = s.analysed.as_deref() else {
+            self.plotted.clear();
+            ui.weak("Choose joints (Joints menu), then Calculate.");
+            return;
+        };
+        let view = PlotView {
+            analysed,
+            settings: &self.settings.plot,
+            first_frame: s.trial.first_frame(),
+            trial_frames: s.trial.frames(),
+            cursor: self.playback.frame(),
+        };
+        self.plotted = plot_ui(ui, &view, out);
+    }
+
+    fn views_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(s) = &self.session else {
+            ui.centered_and_justified(|ui| ui.weak("No trial open"));
+            return;
+        };
+        let view = &mut self.settings.view;
+        let scene = s.figure.scene(&s.trial, self.playback.frame(), view.axes);
+        let target = if view.follow { scene.centre.unwrap_or(s.figure.middle()) } else { s.figure.middle() };
+        let framing = Framing { size: s.figure.size(), target, floor: s.figure.floor() };
+        self.rects.view = views_ui(ui, &scene, &framing, view);
+    }
+
+    fn dialogs_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
+        if let (true, Some(s)) = (self.joints_open, &self.session) {
+            let view = JointsView { model: s.model.as_deref(), choice: &s.choice, trial: &s.trial, busy: self.job.is_some() };
+            joints_ui(ctx, &mut self.joints_open, view, out);
+        }
+        if let Some(dialog) = &mut self.path_dialog
+            && !path_dialog_ui(ctx, dialog, out)
+        {
+            self.path_dialog = None;
+        }
+    }
+}

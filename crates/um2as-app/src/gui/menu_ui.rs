@@ -1,0 +1,157 @@
+//! The menu bar, after the thesis's program (§3.4): File, Joints, Calculate, Plot, and View.
+
+use super::command::{Command, ExportRegion};
+use super::joints_ui::ROTATIONS;
+use super::path_dialog::PathPurpose;
+use super::plot_settings::{PlotSettings, XAxis};
+use super::recent::RecentFiles;
+use super::view_settings::ViewSettings;
+use crate::files::AngleFormat;
+use um2as_core::angle_table::AngleTable;
+use um2as_core::model::builtin;
+
+/// What the menus show.
+#[derive(Clone, Copy, Debug)]
+pub struct MenuView<'a> {
+    /// Recent files.
+    pub recent: &'a RecentFiles,
+    /// The last analysis's angles, if any.
+    pub table: Option<&'a AngleTable>,
+    /// A trial is open.
+    pub has_trial: bool,
+    /// The model's name, if any.
+    pub model: Option<&'a str>,
+    /// A Calculate is running.
+    pub busy: bool,
+    /// The plot choices.
+    pub plot: &'a PlotSettings,
+}
+
+/// Draws the menu bar; view options are edited in place (they change no data).
+pub fn menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, options: &mut ViewSettings, out: &mut Vec<Command>) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| file_menu_ui(ui, view, out));
+        ui.menu_button("Joints", |ui| joints_menu_ui(ui, view, out));
+        ui.menu_button("Calculate", |ui| calculate_menu_ui(ui, view, out));
+        ui.menu_button("Plot", |ui| plot_menu_ui(ui, view, out));
+        ui.menu_button("View", |ui| view_menu_ui(ui, options));
+    });
+}
+
+fn item(ui: &mut egui::Ui, enabled: bool, text: &str) -> bool {
+    ui.add_enabled(enabled, egui::Button::new(text)).clicked()
+}
+
+fn file_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) {
+    if item(ui, true, "Open trial…") {
+        out.push(Command::AskPath(PathPurpose::Open));
+    }
+    if item(ui, true, "Open demo") {
+        out.push(Command::OpenDemo);
+    }
+    ui.add_enabled_ui(!view.recent.is_empty(), |ui| {
+        ui.menu_button("Recent files", |ui| {
+            for path in view.recent.iter() {
+                if ui.button(path.display().to_string()).clicked() {
+                    out.push(Command::Open(path.to_owned()));
+                }
+            }
+            ui.separator();
+            if ui.button("Clear recent files").clicked() {
+                out.push(Command::ClearRecent);
+            }
+        });
+    });
+    ui.separator();
+    let angles = view.table.is_some();
+    if item(ui, angles, "Save angles (CSV)…") {
+        out.push(Command::AskPath(PathPurpose::SaveAngles(AngleFormat::Csv)));
+    }
+    if item(ui, angles, "Save angle file (thesis)…") {
+        out.push(Command::AskPath(PathPurpose::SaveAngles(AngleFormat::Um2as)));
+    }
+    if item(ui, angles, "Export plot as PNG…") {
+        out.push(Command::AskPath(PathPurpose::Export(ExportRegion::Plot)));
+    }
+    if item(ui, view.has_trial, "Export 3-D view as PNG…") {
+        out.push(Command::AskPath(PathPurpose::Export(ExportRegion::View)));
+    }
+    ui.separator();
+    if item(ui, true, "Exit") {
+        out.push(Command::Exit);
+    }
+}
+
+fn joints_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) {
+    if item(ui, view.has_trial, "Choose joints and frames…") {
+        out.push(Command::ShowJoints(true));
+    }
+    ui.add_enabled_ui(view.has_trial, |ui| {
+        ui.menu_button("Model", |ui| {
+            for name in builtin::NAMES {
+                if ui.radio(view.model == Some(name), name).clicked() && view.model != Some(name) {
+                    out.push(Command::SetModel(name.to_owned()));
+                }
+            }
+        });
+    });
+}
+
+fn calculate_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) {
+    if item(ui, view.has_trial && !view.busy, "Calculate angles") {
+        out.push(Command::Calculate);
+    }
+    if item(ui, view.busy, "Cancel calculation") {
+        out.push(Command::CancelCalculate);
+    }
+}
+
+fn plot_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) {
+    let Some(table) = view.table else {
+        ui.label("Calculate first");
+        return;
+    };
+    ui.label("Joints");
+    egui::ScrollArea::vertical().max_height(320.0).show(ui, |ui| {
+        for c in &table.columns {
+            let mut on = view.plot.shows(table, &c.id);
+            if ui.checkbox(&mut on, &c.name).changed() {
+                out.push(Command::PlotJoint { id: c.id.clone(), on });
+            }
+        }
+    });
+    ui.separator();
+    ui.horizontal(|ui| {
+        for (r, name) in ROTATIONS.iter().enumerate() {
+            let mut on = view.plot.rotations[r];
+            if ui.checkbox(&mut on, *name).accessible_name(format!("Plot {name}")).changed() {
+                out.push(Command::PlotRotation { rotation: r, on });
+            }
+        }
+    });
+    ui.separator();
+    for (axis, text) in [(XAxis::Frame, "x: frame"), (XAxis::Time, "x: time (s)")] {
+        if ui.radio(view.plot.x_axis == axis, text).clicked() {
+            out.push(Command::SetXAxis(axis));
+        }
+    }
+    let mut flags = view.plot.flags;
+    if ui.checkbox(&mut flags, "Mark flagged frames").changed() {
+        out.push(Command::PlotFlags(flags));
+    }
+    ui.separator();
+    if ui.button("Clear plot").clicked() {
+        out.push(Command::ClearPlot);
+    }
+}
+
+fn view_menu_ui(ui: &mut egui::Ui, options: &mut ViewSettings) {
+    ui.checkbox(&mut options.markers, "Markers");
+    ui.checkbox(&mut options.axes, "Segment axes");
+    ui.checkbox(&mut options.follow, "Follow subject");
+    ui.checkbox(&mut options.panels, "Anatomical panels");
+    ui.separator();
+    if ui.button("Reset camera").clicked() {
+        options.camera = Default::default();
+    }
+}

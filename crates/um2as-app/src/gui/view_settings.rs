@@ -1,0 +1,26 @@
+//! What the stick-figure views show; persisted with the [`super::Settings`].
+
+use super::camera::OrbitCamera;
+use serde::{Deserialize, Serialize};
+
+/// Options of the 3-D view and the anatomical panels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ViewSettings {
+    /// Draw each segment's x (red), y (green) and z (blue) axes.
+    pub axes: bool,
+    /// Draw the markers as dots.
+    pub markers: bool,
+    /// Keep the subject in the middle of every view as it walks.
+    pub follow: bool,
+    /// Show the frontal, sagittal and horizontal panels under the 3-D view.
+    pub panels: bool,
+    /// The 3-D view's camera.
+    pub camera: OrbitCamera,
+}
+
+impl Default for ViewSettings {
+    fn default() -> Self {
+        Self { axes: false, markers: true, follow: true, panels: true, camera: OrbitCamera::default() }
+    }
+}

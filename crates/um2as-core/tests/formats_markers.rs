@@ -1,0 +1,631 @@
+//! Marker formats: TRC and marker CSV. Round trips to the last bit, the same data in several
+//! encodings reading equal, and one test per kind of malformed input (lines and fields from 1).
+
+use proptest::prelude::*;
+use um2as_core::io::csv_markers::{self, CsvMarkersError, ReadOptions};
+use um2as_core::io::trc::{self, TrcError, TrcWarning};
+use um2as_core::io::{TextError, TextErrorKind, tdc};
+use um2as_core::trial::{Trial, TrialError};
+use um2as_core::units::LengthUnit;
+
+/// Bit equality of two trials (NaN equal to NaN, -0 not equal to 0).
+fn assert_same(a: &Trial, b: &Trial) {
+    assert_eq!(a.labels(), b.labels());
+    assert_eq!(a.rate_hz().to_bits(), b.rate_hz().to_bits());
+    assert_eq!(a.unit(), b.unit());
+    assert_eq!(a.first_frame(), b.first_frame());
+    assert_eq!(a.frames(), b.frames());
+    for (k, (x, y)) in a.positions().iter().zip(b.positions()).enumerate() {
+        assert!(
+            x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+            "coordinate {k}: {x} vs {y}"
+        );
+    }
+}
+
+fn sample(unit: LengthUnit, first_frame: u32) -> Trial {
+    let nan = f64::NAN;
+    #[rustfmt::skip]
+    let xyz = vec![
+        0.1, -2.5e-7, 1.0 / 3.0,   1234.5678901234567, -0.0, 1e-300,
+        nan, nan, nan,             std::f64::consts::PI, 2.0, -3.0,
+        nan, nan, nan,             nan, nan, nan,
+        5.0, 6.0, 7.0,             8.125, -9.0, f64::MAX,
+    ];
+    Trial::new(vec!["RASI".into(), "L.ASI_x".into()], 100.0, unit, xyz)
+        .unwrap()
+        .with_first_frame(first_frame)
+}
+
+fn trc_round_trip(t: &Trial) -> Trial {
+    let mut out = Vec::new();
+    trc::write(t, "sample.trc", &mut out).unwrap();
+    let file = trc::read(&out[..]).unwrap();
+    assert!(file.warnings.is_empty());
+    assert_eq!(file.file_name, "sample.trc");
+    file.trial
+}
+
+fn csv_round_trip(t: &Trial) -> Trial {
+    let mut out = Vec::new();
+    csv_markers::write(t, &mut out).unwrap();
+    csv_markers::read(&out[..], &ReadOptions::default()).unwrap()
+}
+
+#[test]
+fn trc_round_trips_to_the_last_bit_with_gaps_and_first_frames() {
+    for unit in [LengthUnit::Millimetre, LengthUnit::Metre] {
+        for first in [0, 1, 17, 4_000_000_000] {
+            let t = sample(unit, first);
+            assert_same(&trc_round_trip(&t), &t);
+        }
+    }
+}
+
+#[test]
+fn csv_round_trips_to_the_last_bit_with_gaps_and_first_frames() {
+    for unit in [LengthUnit::Millimetre, LengthUnit::Metre] {
+        for first in [0, 1, 17, 4_000_000_000] {
+            let t = sample(unit, first);
+            assert_same(&csv_round_trip(&t), &t);
+        }
+    }
+}
+
+#[test]
+fn trc_writes_the_documented_layout() {
+    let t = Trial::new(
+        vec!["A".into(), "B".into()],
+        60.0,
+        LengthUnit::Metre,
+        vec![1.5, 2.0, 3.0, f64::NAN, f64::NAN, f64::NAN],
+    )
+    .unwrap()
+    .with_first_frame(3);
+    let mut out = Vec::new();
+    trc::write(&t, "x.trc", &mut out).unwrap();
+    let want = "PathFileType\t4\t(X/Y/Z)\tx.trc\n\
+        DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n\
+        60\t60\t1\t2\tm\t60\t3\t1\n\
+        Frame#\tTime\tA\t\t\tB\t\t\n\
+        \t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\
+        \n\
+        3\t0\t1.5\t2\t3\t\t\t\n";
+    assert_eq!(String::from_utf8(out).unwrap(), want);
+}
+
+#[test]
+fn csv_writes_the_documented_layout() {
+    let t = Trial::new(
+        vec!["A".into()],
+        50.0,
+        LengthUnit::Metre,
+        vec![1.5, 2.0, 3.0, f64::NAN, f64::NAN, f64::NAN],
+    )
+    .unwrap()
+    .with_first_frame(0);
+    let mut out = Vec::new();
+    csv_markers::write(&t, &mut out).unwrap();
+    assert_eq!(
+        String::from_utf8(out).unwrap(),
+        "frame,time,A_x_m,A_y_m,A_z_m\n0,0,1.5,2,3\n1,0.02,,,\n"
+    );
+}
+
+/// A TRC text with the given unit and coordinate texts, OpenSim style: trailing tabs on the
+/// label, coordinate and data rows, and CRLF line ends.
+fn trc_text(unit: &str, rows: &[[&str; 6]]) -> String {
+    let mut s = format!(
+        "PathFileType\t4\t(X/Y/Z)\tw.trc\r\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\r\n\
+         200\t200\t{}\t2\t{unit}\t200\t1\t{}\r\nFrame#\tTime\tC7\t\t\tT10\t\t\t\r\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\t\r\n\r\n",
+        rows.len(),
+        rows.len()
+    );
+    for (k, r) in rows.iter().enumerate() {
+        s += &format!("{}\t{}\t{}\t\r\n", k + 1, k as f64 / 200.0, r.join("\t"));
+    }
+    s
+}
+
+#[test]
+fn the_same_trc_in_metres_and_millimetres_reads_equal_in_millimetres() {
+    // Each millimetre text is the metre text with the decimal point moved three places, so the
+    // two files hold the same lengths; 1e-9 mm is ~1e6 ulps of these values' conversion error
+    // (1 ulp of 1000 mm is 1.1e-13 mm), far below any marker's precision.
+    let m = trc_text(
+        "m",
+        &[
+            ["0.1234567", "1.0405", "-0.00325", "", "", ""],
+            ["0.25", "1.04051234", "-0.0035", "0.001", "2", "3.999999"],
+        ],
+    );
+    let mm = trc_text(
+        "millimeters",
+        &[
+            ["123.4567", "1040.5", "-3.25", "", "", ""],
+            ["250", "1040.51234", "-3.5", "1", "2000", "3999.999"],
+        ],
+    );
+    let m = trc::parse(m.as_bytes()).unwrap().trial;
+    let mm = trc::parse(mm.as_bytes()).unwrap().trial;
+    assert_eq!(
+        (m.unit(), mm.unit()),
+        (LengthUnit::Metre, LengthUnit::Millimetre)
+    );
+    let (a, b) = (
+        m.converted_to(LengthUnit::Millimetre),
+        mm.converted_to(LengthUnit::Millimetre),
+    );
+    assert_eq!(a.frames(), 2);
+    for (x, y) in a.positions().iter().zip(b.positions()) {
+        assert!(
+            (x.is_nan() && y.is_nan()) || (x - y).abs() < 1e-9,
+            "{x} vs {y}"
+        );
+    }
+    assert_eq!(a.missing_frames(1), 1);
+}
+
+#[test]
+fn the_same_trial_reads_equal_from_trc_csv_and_tdc() {
+    let t = sample(LengthUnit::Millimetre, 5);
+    let mut tdc_bytes = Vec::new();
+    tdc::write(&t, &mut tdc_bytes).unwrap();
+    let from_tdc = tdc::parse(&tdc_bytes).unwrap();
+    let (from_trc, from_csv) = (trc_round_trip(&t), csv_round_trip(&t));
+    assert_same(&from_trc, &from_csv);
+    // TDC writes -0 as 0, so compare it by value.
+    assert_eq!(from_tdc.labels(), from_trc.labels());
+    for (x, y) in from_tdc.positions().iter().zip(from_trc.positions()) {
+        assert!(x == y || (x.is_nan() && y.is_nan()));
+    }
+}
+
+#[test]
+fn a_marker_with_one_coordinate_missing_is_missing() {
+    let text = trc_text("mm", &[["1", "", "3", "4", "5", "NaN"]]);
+    let t = trc::parse(text.as_bytes()).unwrap().trial;
+    assert!(t.position(0, 0).iter().all(|v| v.is_nan()));
+    assert!(t.position(0, 1).iter().all(|v| v.is_nan()));
+    let csv = "frame,time,a_x_mm,a_y_mm,a_z_mm\n1,0,1,,3\n2,0.5,1,2,3\n";
+    let t = csv_markers::parse(csv.as_bytes(), &ReadOptions::default()).unwrap();
+    assert!(t.position(0, 0).iter().all(|v| v.is_nan()));
+    assert_eq!((t.position(1, 0), t.rate_hz()), ([1.0, 2.0, 3.0], 2.0));
+}
+
+fn trc_err(text: &str) -> TrcError {
+    trc::parse(text.as_bytes()).unwrap_err()
+}
+
+fn trc_text_err(text: &str) -> TextError {
+    match trc_err(text) {
+        TrcError::Text(e) => e,
+        e => panic!("expected a text error, got {e}"),
+    }
+}
+
+#[test]
+fn trc_non_number_gives_its_line_and_field() {
+    // Line 7 is the first data row (line 6 is blank); field 5 is C7's z.
+    let e = trc_text_err(&trc_text("mm", &[["1", "2", "x3", "4", "5", "6"]]));
+    assert_eq!((e.line, e.field), (7, Some(5)));
+    assert_eq!(e.kind, TextErrorKind::NotANumber { found: "x3".into() });
+    let e = trc_text_err(&trc_text(
+        "mm",
+        &[
+            ["1", "2", "3", "4", "5", "6"],
+            ["1", "2", "3", "4", "inf", "6"],
+        ],
+    ));
+    assert_eq!((e.line, e.field), (8, Some(7)));
+    assert!(matches!(e.kind, TextErrorKind::NotANumber { .. }));
+}
+
+#[test]
+fn trc_num_markers_must_match_the_labels() {
+    let text = trc_text("mm", &[["1", "2", "3", "4", "5", "6"]]).replace("\t2\tmm\t", "\t3\tmm\t");
+    assert!(matches!(
+        trc_err(&text),
+        TrcError::MarkerCount {
+            num_markers: 3,
+            labels: 2
+        }
+    ));
+}
+
+#[test]
+fn trc_num_frames_mismatch_is_a_warning() {
+    let text =
+        trc_text("mm", &[["1", "2", "3", "4", "5", "6"]]).replacen("\t1\t2\tmm", "\t9\t2\tmm", 1);
+    let file = trc::parse(text.as_bytes()).unwrap();
+    assert_eq!(
+        file.warnings,
+        [TrcWarning::NumFrames { header: 9, rows: 1 }]
+    );
+    assert_eq!(file.trial.frames(), 1);
+    assert_eq!(file.header[2], ("NumFrames".to_owned(), "9".to_owned()));
+}
+
+#[test]
+fn trc_rows_with_missing_or_extra_fields_are_refused() {
+    let base = trc_text("mm", &[["1", "2", "3", "4", "5", "6"]]);
+    let short = base.replace("4\t5\t6\t\r\n", "4\t5\r\n");
+    let e = trc_text_err(&short);
+    assert_eq!(
+        (e.line, e.kind),
+        (
+            7,
+            TextErrorKind::FieldCount {
+                expected: 8,
+                found: 7
+            }
+        )
+    );
+    let long = base.replace("4\t5\t6\t\r\n", "4\t5\t6\t\t7\r\n");
+    let e = trc_text_err(&long);
+    assert_eq!(
+        (e.line, e.kind),
+        (
+            7,
+            TextErrorKind::FieldCount {
+                expected: 8,
+                found: 10
+            }
+        )
+    );
+}
+
+#[test]
+fn trc_header_errors_name_their_line_and_field() {
+    let good = trc_text("mm", &[["1", "2", "3", "4", "5", "6"]]);
+    let e = trc_text_err(&good.replace("PathFileType", "PathFile"));
+    assert!(e.line == 1 && matches!(e.kind, TextErrorKind::Header { .. }));
+    let e = trc_text_err(&good.replace("\tmm\t", "\tinches\t"));
+    assert!(
+        (e.line, e.field) == (3, Some(5)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replacen("200\t200", "-5\t200", 1));
+    assert!(
+        (e.line, e.field) == (3, Some(1)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replace("\tUnits", "\tUnitz"));
+    assert!(
+        e.line == 2 && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replace("Frame#", "Frame"));
+    assert!(
+        (e.line, e.field) == (4, Some(1)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replace("\tY2", "\tQ2"));
+    assert!(
+        (e.line, e.field) == (5, Some(7)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replace("\t200\t1\t1\r", "\t200\r"));
+    assert!(
+        e.line == 3
+            && matches!(
+                e.kind,
+                TextErrorKind::FieldCount {
+                    expected: 8,
+                    found: 6
+                }
+            ),
+        "{e}"
+    );
+    let e = trc_text_err("");
+    assert!(e.line == 1 && matches!(e.kind, TextErrorKind::UnexpectedEnd { .. }));
+    let cut = good.split("\r\n").take(3).collect::<Vec<_>>().join("\r\n");
+    let e = trc_text_err(&cut);
+    assert!(
+        e.line == 4 && matches!(e.kind, TextErrorKind::UnexpectedEnd { .. }),
+        "{e}"
+    );
+    let mut bytes = good.clone().into_bytes();
+    let at = good.find("C7").unwrap();
+    bytes[at] = 0xFF;
+    let TrcError::Text(e) = trc::parse(&bytes).unwrap_err() else {
+        panic!()
+    };
+    assert_eq!((e.line, e.kind), (4, TextErrorKind::NotUtf8));
+}
+
+#[test]
+fn trc_frames_must_be_consecutive_whole_numbers() {
+    let good = trc_text(
+        "mm",
+        &[
+            ["1", "2", "3", "4", "5", "6"],
+            ["1", "2", "3", "4", "5", "6"],
+        ],
+    );
+    let e = trc_text_err(&good.replace("\r\n2\t", "\r\n3\t"));
+    assert!(
+        (e.line, e.field) == (8, Some(1)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+    let e = trc_text_err(&good.replace("\r\n1\t0\t", "\r\n1.5\t0\t"));
+    assert!(
+        (e.line, e.field) == (7, Some(1)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+    let first = trc::parse(
+        good.replace("\r\n1\t0\t", "\r\n41\t0\t")
+            .replace("\r\n2\t", "\r\n42\t")
+            .as_bytes(),
+    )
+    .unwrap();
+    assert_eq!(first.trial.first_frame(), 41);
+}
+
+#[test]
+fn trc_duplicate_labels_are_a_trial_error() {
+    let text = trc_text("mm", &[["1", "2", "3", "4", "5", "6"]]).replace("T10", "C7");
+    assert!(matches!(trc_err(&text), TrcError::Trial(TrialError::DuplicateLabel(l)) if l == "C7"));
+}
+
+#[test]
+fn trc_without_blank_line_or_rows_and_with_a_bom_reads() {
+    let text = format!(
+        "\u{FEFF}{}",
+        trc_text("meters", &[]).replace("\t\r\n\r\n", "\t\r\n")
+    );
+    let file = trc::parse(text.as_bytes()).unwrap();
+    assert_eq!(
+        (
+            file.trial.frames(),
+            file.trial.unit(),
+            file.trial.first_frame()
+        ),
+        (0, LengthUnit::Metre, 1)
+    );
+}
+
+#[test]
+fn writers_refuse_labels_that_would_not_read_back() {
+    for bad in ["", " a", "a\tb", "a\nb", "a,b", "a\"b"] {
+        let t = Trial::new(
+            vec![bad.into()],
+            100.0,
+            LengthUnit::Millimetre,
+            vec![1.0, 2.0, 3.0],
+        )
+        .unwrap();
+        let mut out = Vec::new();
+        let csv = csv_markers::write(&t, &mut out);
+        let trc = trc::write(&t, "", &mut out);
+        let ok =
+            |sep: char| !bad.is_empty() && !bad.contains([sep, '\n', '"']) && bad.trim() == bad;
+        assert_eq!(trc.is_ok(), ok('\t'), "{bad:?}");
+        assert_eq!(csv.is_ok(), ok(','), "{bad:?}");
+        if let Err(e) = csv {
+            assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        }
+    }
+    let t = Trial::new(
+        vec!["a".into()],
+        100.0,
+        LengthUnit::Millimetre,
+        vec![1.0, f64::INFINITY, 3.0],
+    )
+    .unwrap();
+    assert!(trc::write(&t, "", Vec::new()).is_err());
+    assert!(csv_markers::write(&t, Vec::new()).is_err());
+}
+
+fn csv_err(text: &str, options: &ReadOptions) -> TextError {
+    match csv_markers::parse(text.as_bytes(), options).unwrap_err() {
+        CsvMarkersError::Text(e) => e,
+        e => panic!("expected a text error, got {e}"),
+    }
+}
+
+#[test]
+fn csv_accepts_dotted_names_quotes_case_and_a_given_unit() {
+    let text = "\u{FEFF}\"Frame\",\"Time\",\"C7.X\",\"C7.Y\",\"C7.Z\"\r\n10,0.5,1,2,3\r\n11,0.51,4,5,6\r\n";
+    let options = ReadOptions {
+        unit: Some(LengthUnit::Millimetre),
+        ..Default::default()
+    };
+    let t = csv_markers::parse(text.as_bytes(), &options).unwrap();
+    assert_eq!(
+        (t.labels(), t.first_frame(), t.rate_hz()),
+        (&["C7".to_owned()][..], 10, 100.0)
+    );
+    let t = csv_markers::parse(
+        b"frame,time,a_b_x_m,a_b_y_m,a_b_z_m\n1,0,1,2,3\n",
+        &ReadOptions {
+            rate_hz: Some(30.0),
+            unit: None,
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        (t.labels()[0].as_str(), t.unit(), t.rate_hz()),
+        ("a_b", LengthUnit::Metre, 30.0)
+    );
+}
+
+#[test]
+fn csv_header_errors_name_their_field() {
+    let d = ReadOptions::default();
+    let e = csv_err("frame,tim,a_x_mm,a_y_mm,a_z_mm\n", &d);
+    assert!(
+        (e.line, e.field) == (1, Some(2)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = csv_err("frame,time,a_x_mm,b_y_mm,a_z_mm\n", &d);
+    assert!(
+        (e.line, e.field) == (1, Some(4)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = csv_err("frame,time,a_x_mm,a_y_mm,a_z_mm,b_x_m,b_y_m,b_z_m\n", &d);
+    assert!(
+        (e.line, e.field) == (1, Some(6)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = csv_err("frame,time,a_x_mm,a_y_mm\n", &d);
+    assert!(
+        e.line == 1 && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let e = csv_err("frame,time,a_x,a_y,a_z\n", &d);
+    assert!(
+        (e.line, e.field) == (1, Some(3)) && matches!(e.kind, TextErrorKind::Header { .. }),
+        "{e}"
+    );
+    let metres = ReadOptions {
+        unit: Some(LengthUnit::Metre),
+        ..d
+    };
+    let e = csv_err("frame,time,a_x_mm,a_y_mm,a_z_mm\n", &metres);
+    assert!(
+        e.line == 1 && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+    let e = csv_err("", &d);
+    assert!(e.line == 1 && matches!(e.kind, TextErrorKind::UnexpectedEnd { .. }));
+}
+
+#[test]
+fn csv_row_errors_name_their_line_and_field() {
+    let d = ReadOptions::default();
+    let head = "frame,time,a_x_mm,a_y_mm,a_z_mm\n";
+    let e = csv_err(&format!("{head}1,0,1,2,3\n2,0.01,1,2,three\n"), &d);
+    assert_eq!(
+        (e.line, e.field, e.kind),
+        (
+            3,
+            Some(5),
+            TextErrorKind::NotANumber {
+                found: "three".into()
+            }
+        )
+    );
+    let e = csv_err(&format!("{head}1,0,1,2\n"), &d);
+    assert_eq!(
+        (e.line, e.kind),
+        (
+            2,
+            TextErrorKind::FieldCount {
+                expected: 5,
+                found: 4
+            }
+        )
+    );
+    let e = csv_err(&format!("{head}1,0,1,2,3,,\n"), &d);
+    assert_eq!(
+        (e.line, e.kind),
+        (
+            2,
+            TextErrorKind::FieldCount {
+                expected: 5,
+                found: 7
+            }
+        )
+    );
+    let e = csv_err(&format!("{head}1,0,1,2,3\n"), &d);
+    assert!(
+        e.line == 2 && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "one row gives no rate: {e}"
+    );
+    let e = csv_err(
+        &format!("{head}1,0,1,2,3\n2,0.01,1,2,3\n3,0.025,1,2,3\n4,0.03,1,2,3\n"),
+        &d,
+    );
+    assert!(
+        (e.line, e.field) == (4, Some(2)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "irregular: {e}"
+    );
+    let e = csv_err(&format!("{head}1,0,1,2,3\n2,,1,2,3\n"), &d);
+    assert!(
+        (e.line, e.field) == (3, Some(2)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "no time: {e}"
+    );
+    let e = csv_err(&format!("{head}1,0,1,2,3\n1,0.01,1,2,3\n"), &d);
+    assert!(
+        (e.line, e.field) == (3, Some(1)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "frame: {e}"
+    );
+    let r = csv_markers::parse(
+        format!("{head}1,0,1,2,3\n").as_bytes(),
+        &ReadOptions {
+            rate_hz: Some(-1.0),
+            unit: None,
+        },
+    );
+    assert!(matches!(
+        r,
+        Err(CsvMarkersError::Trial(TrialError::BadRate(_)))
+    ));
+}
+
+#[test]
+fn csv_times_rounded_by_another_tool_still_give_the_rate() {
+    let mut text = String::from("frame,time,a_x_mm,a_y_mm,a_z_mm\n");
+    for k in 0..1000 {
+        text += &format!("{},{:.4},1,2,3\n", k + 1, k as f64 / 120.0);
+    }
+    let t = csv_markers::parse(text.as_bytes(), &ReadOptions::default()).unwrap();
+    assert_eq!(t.rate_hz(), 120.0);
+}
+
+/// A random trial: 1–5 markers, 0–12 frames, mm or m, any first frame, a sample rate among
+/// those of real systems, coordinates over the whole `f64` range with whole markers missing.
+fn trials(min_frames: usize) -> impl Strategy<Value = Trial> {
+    let coordinate = prop_oneof![
+        4 => -2000.0..2000.0f64,
+        1 => any::<f64>().prop_filter("finite", |v| v.is_finite()),
+        1 => Just(-0.0),
+    ];
+    let marker =
+        prop_oneof![4 => prop::array::uniform3(coordinate).prop_map(Some), 1 => Just(None)];
+    let rate = prop::sample::select(vec![
+        1.0, 24.0, 50.0, 59.94, 60.0, 100.0, 120.0, 148.0, 200.0, 250.0, 500.0, 1000.0, 2000.0,
+    ]);
+    let unit = prop::sample::select(vec![LengthUnit::Millimetre, LengthUnit::Metre]);
+    (1usize..=5, min_frames..=12, rate, unit, 0u32..3_000_000)
+        .prop_flat_map(move |(markers, frames, rate, unit, first)| {
+            let labels = prop::collection::btree_set("[A-Za-z][A-Za-z0-9_.]{0,7}", markers);
+            (
+                labels,
+                prop::collection::vec(marker.clone(), markers * frames),
+                Just((rate, unit, first)),
+            )
+        })
+        .prop_map(|(labels, markers, (rate, unit, first))| {
+            let xyz = markers
+                .into_iter()
+                .flat_map(|m| m.unwrap_or([f64::NAN; 3]))
+                .collect();
+            Trial::new(labels.into_iter().collect(), rate, unit, xyz)
+                .unwrap()
+                .with_first_frame(first)
+        })
+}
+
+proptest! {
+    #[test]
+    fn trc_round_trips_any_trial(t in trials(0)) {
+        assert_same(&trc_round_trip(&t), &t);
+    }
+
+    #[test]
+    fn csv_round_trips_any_trial(t in trials(2)) {
+        assert_same(&csv_round_trip(&t), &t);
+    }
+
+    #[test]
+    fn csv_round_trips_short_trials_with_the_rate_given(t in trials(0)) {
+        let mut out = Vec::new();
+        csv_markers::write(&t, &mut out).unwrap();
+        let options = ReadOptions { rate_hz: Some(t.rate_hz()), unit: None };
+        // Without rows, nothing in the file gives the first frame: it reads as 1.
+        let want = if t.frames() == 0 { t.clone().with_first_frame(1) } else { t };
+        assert_same(&csv_markers::parse(&out, &options).unwrap(), &want);
+    }
+}
