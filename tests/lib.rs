@@ -70,7 +70,11 @@ pub fn nearest_equivalent(got: [f64; 3], want: [f64; 3], full: bool) -> [f64; 3]
 /// ill-conditioned, and the flag tells the user so); each frame's angles are compared in the
 /// representation nearest the truth, since a rotation does not say which of its two angle sets
 /// a noisy motion took through a near-lock stretch.
-pub fn rms_error_deg(model: &BodyModel, table: &AngleTable, motion: &Motion) -> Vec<([f64; 3], f64)> {
+pub fn rms_error_deg(
+    model: &BodyModel,
+    table: &AngleTable,
+    motion: &Motion,
+) -> Vec<([f64; 3], f64)> {
     table
         .columns
         .iter()
@@ -82,7 +86,11 @@ pub fn rms_error_deg(model: &BodyModel, table: &AngleTable, motion: &Motion) -> 
             let (mut sq, mut n, mut rot_sq, mut rot_n) = ([0.0; 3], 0usize, 0.0, 0usize);
             for f in 0..table.frames() {
                 let got = table.angles(f, c).to_array();
-                if got.iter().enumerate().any(|(k, g)| col.dofs.to_array()[k] && g.is_nan()) {
+                if got
+                    .iter()
+                    .enumerate()
+                    .any(|(k, g)| col.dofs.to_array()[k] && g.is_nan())
+                {
                     continue;
                 }
                 let want = motion.get(f, j);
@@ -92,7 +100,10 @@ pub fn rms_error_deg(model: &BodyModel, table: &AngleTable, motion: &Motion) -> 
                 let cos = (((rg.transpose() * rt).trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
                 rot_sq += cos.acos().to_degrees().powi(2);
                 rot_n += 1;
-                if table.flags(f, c).contains(um2as_core::angle_table::Flags::NEAR_GIMBAL_LOCK) {
+                if table
+                    .flags(f, c)
+                    .contains(um2as_core::angle_table::Flags::NEAR_GIMBAL_LOCK)
+                {
                     continue;
                 }
                 let got = nearest_equivalent(got, want, full);
@@ -103,7 +114,10 @@ pub fn rms_error_deg(model: &BodyModel, table: &AngleTable, motion: &Motion) -> 
                     }
                 }
             }
-            (sq.map(|s| (s / n.max(1) as f64).sqrt()), (rot_sq / rot_n.max(1) as f64).sqrt())
+            (
+                sq.map(|s| (s / n.max(1) as f64).sqrt()),
+                (rot_sq / rot_n.max(1) as f64).sqrt(),
+            )
         })
         .collect()
 }
@@ -121,18 +135,31 @@ pub struct Filmed {
 /// Films `truth` with `cameras` virtual cameras, calibrates each on the calibration object,
 /// and reconstructs the markers: the thesis's whole chain.
 pub fn film(truth: &Trial, cameras: usize, pixel_noise: f64, seed: u64) -> Filmed {
-    let rig = Rig { cameras, ..Rig::default() };
+    let rig = Rig {
+        cameras,
+        ..Rig::default()
+    };
     let cams = place(&rig);
     let object = calibration_object(rig.target);
-    let imaging = Imaging { pixel_noise, occlusion: 0.0, seed };
+    let imaging = Imaging {
+        pixel_noise,
+        occlusion: 0.0,
+        seed,
+    };
     let mut rng = Rng::new(seed);
     let mut fitted = Vec::new();
     let mut calibration_rms_px = Vec::new();
     let mut all_views = Vec::new();
     for (k, cam) in cams.iter().enumerate() {
         let seen = image_points(&cam.camera, &object, &imaging, &mut rng);
-        let cps: Vec<ControlPoint> =
-            object.iter().zip(&seen).map(|((_, w), (_, uv))| ControlPoint { world: *w, image: *uv }).collect();
+        let cps: Vec<ControlPoint> = object
+            .iter()
+            .zip(&seen)
+            .map(|((_, w), (_, uv))| ControlPoint {
+                world: *w,
+                image: *uv,
+            })
+            .collect();
         let fit = calibrate(&cps).expect("calibrate");
         calibration_rms_px.push(fit.rms_px);
         fitted.push(fit.camera);
@@ -140,11 +167,20 @@ pub fn film(truth: &Trial, cameras: usize, pixel_noise: f64, seed: u64) -> Filme
     }
     let rec = reconstruct(&fitted, &all_views, LengthUnit::Millimetre).expect("reconstruct");
     let (mut sq, mut n) = (0.0, 0usize);
-    for (a, b) in rec.trial.positions().chunks(3).zip(truth.positions().chunks(3)) {
+    for (a, b) in rec
+        .trial
+        .positions()
+        .chunks(3)
+        .zip(truth.positions().chunks(3))
+    {
         if a[0].is_finite() {
             sq += (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>();
             n += 1;
         }
     }
-    Filmed { trial: rec.trial, calibration_rms_px, rms_3d_mm: (sq / n.max(1) as f64).sqrt() }
+    Filmed {
+        trial: rec.trial,
+        calibration_rms_px,
+        rms_3d_mm: (sq / n.max(1) as f64).sqrt(),
+    }
 }

@@ -23,13 +23,22 @@ fn issue_7_a_missing_marker_affects_exactly_the_joints_that_use_it() {
     let model = builtin::whole_body();
     let clean = markers(&model, &gait_motion(1.0, 100.0));
     let base = analyse(&clean, &model, &Selection::all(&model)).unwrap();
-    for label in ["right_thigh_front", "pelvis_left_back", "head_y", "left_hand_back"] {
+    for label in [
+        "right_thigh_front",
+        "pelvis_left_back",
+        "head_y",
+        "left_hand_back",
+    ] {
         let m = clean.index_of(label).unwrap();
         let gap = 20..35;
         let holed = with_marker_gap(&clean, m, gap.clone());
         let table = analyse(&holed, &model, &Selection::all(&model)).unwrap();
         // The joints whose proximal or distal frame definition names the marker.
-        let uses = |seg: &str| model.segment(seg).is_some_and(|s| s.frame.labels().contains(&label));
+        let uses = |seg: &str| {
+            model
+                .segment(seg)
+                .is_some_and(|s| s.frame.labels().contains(&label))
+        };
         for (c, j) in model.joints.iter().enumerate() {
             let affected = uses(&j.proximal) || uses(&j.distal);
             for f in 0..table.frames() {
@@ -44,7 +53,12 @@ fn issue_7_a_missing_marker_affects_exactly_the_joints_that_use_it() {
                 }
             }
         }
-        let hit: Vec<&str> = model.joints.iter().filter(|j| uses(&j.proximal) || uses(&j.distal)).map(|j| j.id.as_str()).collect();
+        let hit: Vec<&str> = model
+            .joints
+            .iter()
+            .filter(|j| uses(&j.proximal) || uses(&j.distal))
+            .map(|j| j.id.as_str())
+            .collect();
         assert!(!hit.is_empty(), "{label} is used by some joint");
     }
 }
@@ -54,7 +68,11 @@ fn issue_7_collinear_markers_are_flagged_not_computed() {
     let model = builtin::thesis();
     let clean = markers(&model, &gait_motion_thesis());
     let mut xyz = clean.positions().to_vec();
-    let (f, b, y) = (clean.index_of("head_front").unwrap(), clean.index_of("head_back").unwrap(), clean.index_of("head_y").unwrap());
+    let (f, b, y) = (
+        clean.index_of("head_front").unwrap(),
+        clean.index_of("head_back").unwrap(),
+        clean.index_of("head_y").unwrap(),
+    );
     // Frame 5: the head's y marker on the line through its x markers.
     let n = clean.markers();
     for k in 0..3 {
@@ -76,7 +94,11 @@ fn gait_motion_thesis() -> um2as_genmark::motion::Motion {
     let ids: Vec<String> = model.joints.iter().map(|j| j.id.clone()).collect();
     let cols: Vec<usize> = ids
         .iter()
-        .map(|id| full.column(id).or_else(|| full.column(&format!("right_{id}"))).unwrap())
+        .map(|id| {
+            full.column(id)
+                .or_else(|| full.column(&format!("right_{id}")))
+                .unwrap()
+        })
         .collect();
     let mut angles = Vec::new();
     for fr in 0..full.frames() {
@@ -84,5 +106,10 @@ fn gait_motion_thesis() -> um2as_genmark::motion::Motion {
             angles.extend_from_slice(&full.get(fr, *c));
         }
     }
-    um2as_genmark::motion::Motion { joints: ids, rate_hz: full.rate_hz, angles, root_path: None }
+    um2as_genmark::motion::Motion {
+        joints: ids,
+        rate_hz: full.rate_hz,
+        angles,
+        root_path: None,
+    }
 }

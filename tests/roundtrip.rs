@@ -35,7 +35,10 @@ fn mapping(want0: [f64; 3], got0: [f64; 3], full: bool) -> (bool, [f64; 3]) {
     for &swap in candidates {
         let c = if swap { alt(want0) } else { want0 };
         let turns = [0, 1, 2].map(|n| ((got0[n] - c[n]) / (2.0 * PI)).round() * 2.0 * PI);
-        let miss: f64 = (0..3).filter(|n| got0[*n].is_finite()).map(|n| (c[n] + turns[n] - got0[n]).abs()).sum();
+        let miss: f64 = (0..3)
+            .filter(|n| got0[*n].is_finite())
+            .map(|n| (c[n] + turns[n] - got0[n]).abs())
+            .sum();
         if miss < best.2 {
             best = (swap, turns, miss);
         }
@@ -78,7 +81,11 @@ fn check(model: &BodyModel, motion: &Motion) -> (f64, usize) {
 fn wide(seed: u64) -> [Range; 3] {
     let mut g = um2as_genmark::rng::Rng::new(seed);
     let theta_centre = [0.0, FRAC_PI_2, -FRAC_PI_2, PI][(g.next_u64() % 4) as usize];
-    [r(g.range(-PI, PI), g.range(0.2, 2.6)), r(theta_centre + g.range(-0.3, 0.3), g.range(0.2, 1.2)), r(g.range(-PI, PI), g.range(0.2, 2.6))]
+    [
+        r(g.range(-PI, PI), g.range(0.2, 2.6)),
+        r(theta_centre + g.range(-0.3, 0.3), g.range(0.2, 1.2)),
+        r(g.range(-PI, PI), g.range(0.2, 2.6)),
+    ]
 }
 
 proptest! {

@@ -40,7 +40,11 @@ fn test8_through_two_exact_cameras() {
     let model = builtin::thesis();
     let truth = test8::motion(50.0);
     let filmed = film(&markers(&model, &truth), 2, 0.0, 1);
-    assert!(filmed.calibration_rms_px.iter().all(|r| *r < 1e-6), "{:?}", filmed.calibration_rms_px);
+    assert!(
+        filmed.calibration_rms_px.iter().all(|r| *r < 1e-6),
+        "{:?}",
+        filmed.calibration_rms_px
+    );
     assert!(filmed.rms_3d_mm < 1e-6, "3-D RMS {} mm", filmed.rms_3d_mm);
     let table = angles(&model, &filmed.trial, &truth);
     let worst = max_error_deg(&table, &truth);
@@ -63,8 +67,16 @@ fn test8_through_two_noisy_cameras() {
     let model = builtin::thesis();
     let truth = test8::motion(50.0);
     let filmed = film(&markers(&model, &truth), 2, 0.5, 11);
-    assert!(filmed.calibration_rms_px.iter().all(|r| *r < 1.0), "{:?}", filmed.calibration_rms_px);
-    assert!(filmed.rms_3d_mm > 0.2 && filmed.rms_3d_mm < 2.5, "3-D RMS {} mm", filmed.rms_3d_mm);
+    assert!(
+        filmed.calibration_rms_px.iter().all(|r| *r < 1.0),
+        "{:?}",
+        filmed.calibration_rms_px
+    );
+    assert!(
+        filmed.rms_3d_mm > 0.2 && filmed.rms_3d_mm < 2.5,
+        "3-D RMS {} mm",
+        filmed.rms_3d_mm
+    );
     let table = angles(&model, &filmed.trial, &truth);
     let rms = rms_error_deg(&model, &table, &truth);
     for (c, (r, rot)) in rms.iter().enumerate() {

@@ -16,7 +16,7 @@ fn rng(s: &mut u64) -> f64 {
 fn time<T>(name: &str, bytes: usize, f: impl Fn() -> T) -> T {
     let mut best = f64::MAX;
     let mut out = None;
-    for _ in 0..3 {
+    for _ in 0..9 {
         let t = Instant::now();
         let r = f();
         best = best.min(t.elapsed().as_secs_f64());
@@ -51,6 +51,7 @@ fn main() {
         time("tdc write (baseline)", tdc_b.len(), || { let mut o = Vec::with_capacity(tdc_b.len()); tdc::write(&trial, &mut o).unwrap(); o.len() });
         time("raw ryu only (ceiling)", trc_b.len(), || { let mut o: Vec<u8> = Vec::with_capacity(trc_b.len()); let mut b = ryu::Buffer::new(); for v in trial.positions() { o.extend_from_slice(b.format(*v).as_bytes()); o.push(b'\t'); } o.len() });
         time("raw fast_float split only (ceiling)", trc_b.len(), || { let mut n = 0.0; for f in trc_b.split(|b| *b == b'\t' || *b == b'\n') { if let Ok(v) = fast_float2::parse::<f64, _>(f) { n += v; } } n });
+        time("raw fields loop via Fields (ceiling)", trc_b.len(), || { let mut n = 0.0; for l in trc_b.split(|b| *b == b'\n').skip(6) { let mut f = um2as_core::io::text::Fields::new(l, b'\t', 1); while let Some(Ok(v)) = f.next_number() { n += v; } } n });
         time("trc parse", trc_b.len(), || trc::parse(&trc_b).unwrap().trial.frames());
         time("csv parse", csv_b.len(), || csv_markers::parse(&csv_b, &Default::default()).unwrap().frames());
         time("tdc parse (baseline)", tdc_b.len(), || tdc::parse(&tdc_b).unwrap().frames());

@@ -21,7 +21,14 @@ pub struct Selection {
 impl Selection {
     /// Every joint of the model with its default rotations, every frame.
     pub fn all(model: &BodyModel) -> Self {
-        Self { joints: model.joints.iter().map(|j| (j.id.clone(), j.dofs)).collect(), frames: None }
+        Self {
+            joints: model
+                .joints
+                .iter()
+                .map(|j| (j.id.clone(), j.dofs))
+                .collect(),
+            frames: None,
+        }
     }
 
     /// Only these joints (by id), with their default rotations, every frame.
@@ -32,7 +39,10 @@ impl Selection {
             .filter(|j| ids.contains(&j.id.as_str()))
             .map(|j| (j.id.clone(), j.dofs))
             .collect();
-        Self { joints, frames: None }
+        Self {
+            joints,
+            frames: None,
+        }
     }
 }
 
@@ -122,29 +132,41 @@ const CHUNK: usize = 512;
 ///
 /// # Errors
 /// [`AnalysisError`] when the selection or the model does not fit the trial.
-pub fn analyse(trial: &Trial, model: &BodyModel, selection: &Selection) -> Result<AngleTable, AnalysisError> {
+pub fn analyse(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+) -> Result<AngleTable, AnalysisError> {
     if selection.joints.is_empty() {
         return Err(AnalysisError::NothingSelected);
     }
     let range = selection.frames.clone().unwrap_or(0..trial.frames());
     if range.start >= range.end || range.end > trial.frames() {
-        return Err(AnalysisError::BadRange { start: range.start, end: range.end, frames: trial.frames() });
+        return Err(AnalysisError::BadRange {
+            start: range.start,
+            end: range.end,
+            frames: trial.frames(),
+        });
     }
     let mut used: Vec<usize> = Vec::new();
     let mut resolved: Vec<ResolvedFrame> = Vec::new();
     let mut slot = |seg_id: &str, joint: &str| -> Result<usize, AnalysisError> {
-        let si = model.segment_index(seg_id).ok_or_else(|| AnalysisError::UnknownSegment {
-            joint: joint.to_owned(),
-            segment: seg_id.to_owned(),
-        })?;
+        let si = model
+            .segment_index(seg_id)
+            .ok_or_else(|| AnalysisError::UnknownSegment {
+                joint: joint.to_owned(),
+                segment: seg_id.to_owned(),
+            })?;
         if let Some(k) = used.iter().position(|u| *u == si) {
             return Ok(k);
         }
         let seg = &model.segments[si];
-        let r = seg
-            .frame
-            .resolve(|l| trial.index_of(l))
-            .map_err(|source| AnalysisError::Definition { segment: seg.id.clone(), source })?;
+        let r = seg.frame.resolve(|l| trial.index_of(l)).map_err(|source| {
+            AnalysisError::Definition {
+                segment: seg.id.clone(),
+                source,
+            }
+        })?;
         used.push(si);
         resolved.push(r);
         Ok(used.len() - 1)
@@ -152,12 +174,25 @@ pub fn analyse(trial: &Trial, model: &BodyModel, selection: &Selection) -> Resul
     let mut planned = Vec::new();
     let mut columns = Vec::new();
     for (id, dofs) in &selection.joints {
-        let j = model.joint(id).ok_or_else(|| AnalysisError::UnknownJoint(id.clone()))?;
-        let tracker = Tracker::new(j.sequence, *dofs)
-            .map_err(|source| AnalysisError::Dofs { joint: id.clone(), source })?;
-        let proximal = if j.proximal == LAB { None } else { Some(slot(&j.proximal, id)?) };
+        let j = model
+            .joint(id)
+            .ok_or_else(|| AnalysisError::UnknownJoint(id.clone()))?;
+        let tracker = Tracker::new(j.sequence, *dofs).map_err(|source| AnalysisError::Dofs {
+            joint: id.clone(),
+            source,
+        })?;
+        let proximal = if j.proximal == LAB {
+            None
+        } else {
+            Some(slot(&j.proximal, id)?)
+        };
         let distal = slot(&j.distal, id)?;
-        planned.push(PlannedJoint { proximal, distal, tracker, signs: j.signs.map(|s| s.factor()) });
+        planned.push(PlannedJoint {
+            proximal,
+            distal,
+            tracker,
+            signs: j.signs.map(|s| s.factor()),
+        });
         columns.push(AngleColumn {
             id: j.id.clone(),
             name: j.name.clone(),
@@ -169,7 +204,8 @@ pub fn analyse(trial: &Trial, model: &BodyModel, selection: &Selection) -> Resul
     }
     let mut table = AngleTable::with_capacity(columns, range.start, trial.rate_hz(), range.len());
     let nseg = resolved.len();
-    let mut poses: Vec<Result<Matrix3<f64>, FrameError>> = vec![Ok(Matrix3::identity()); nseg * CHUNK];
+    let mut poses: Vec<Result<Matrix3<f64>, FrameError>> =
+        vec![Ok(Matrix3::identity()); nseg * CHUNK];
     let mut start = range.start;
     while start < range.end {
         let end = (start + CHUNK).min(range.end);

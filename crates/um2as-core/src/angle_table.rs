@@ -87,25 +87,52 @@ pub struct AngleTable {
 
 impl AngleTable {
     /// An empty table for `columns` (filled by the analysis).
-    pub(crate) fn with_capacity(columns: Vec<AngleColumn>, start_frame: usize, rate_hz: f64, frames: usize) -> Self {
+    pub(crate) fn with_capacity(
+        columns: Vec<AngleColumn>,
+        start_frame: usize,
+        rate_hz: f64,
+        frames: usize,
+    ) -> Self {
         let j = columns.len();
-        Self { columns, start_frame, rate_hz, angles: Vec::with_capacity(frames * j * 3), flags: Vec::with_capacity(frames * j) }
+        Self {
+            columns,
+            start_frame,
+            rate_hz,
+            angles: Vec::with_capacity(frames * j * 3),
+            flags: Vec::with_capacity(frames * j),
+        }
     }
 
     /// A table from raw parts (radians), e.g. read from a file.
     ///
     /// # Panics
     /// When the lengths do not match `frames × columns × 3` and `frames × columns`.
-    pub fn from_parts(columns: Vec<AngleColumn>, start_frame: usize, rate_hz: f64, angles: Vec<f64>, flags: Vec<Flags>) -> Self {
+    pub fn from_parts(
+        columns: Vec<AngleColumn>,
+        start_frame: usize,
+        rate_hz: f64,
+        angles: Vec<f64>,
+        flags: Vec<Flags>,
+    ) -> Self {
         let j = columns.len().max(1);
         assert_eq!(angles.len(), flags.len() * 3, "angles and flags disagree");
         assert_eq!(flags.len() % j, 0, "flags are not frames × joints");
-        Self { columns, start_frame, rate_hz, angles, flags }
+        Self {
+            columns,
+            start_frame,
+            rate_hz,
+            angles,
+            flags,
+        }
     }
 
     /// Number of frames.
     pub fn frames(&self) -> usize {
-        if self.columns.is_empty() { 0 } else { self.flags.len() / self.columns.len() }
+        if self.columns.is_empty() {
+            0
+        } else {
+            self.flags.len() / self.columns.len()
+        }
     }
 
     /// Index of a joint column by id.
@@ -127,7 +154,11 @@ impl AngleTable {
     /// One rotation (0 = φ, 1 = θ, 2 = ψ) of one joint over all frames, degrees.
     pub fn series_degrees(&self, joint: usize, rotation: usize) -> impl Iterator<Item = f64> + '_ {
         let stride = 3 * self.columns.len();
-        self.angles.iter().skip(3 * joint + rotation).step_by(stride).map(|a| a.to_degrees())
+        self.angles
+            .iter()
+            .skip(3 * joint + rotation)
+            .step_by(stride)
+            .map(|a| a.to_degrees())
     }
 
     /// Time of a row, seconds from the trial's first frame.

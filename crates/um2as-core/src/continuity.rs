@@ -46,7 +46,12 @@ impl Tracker {
     /// When `dofs` cannot be computed for `sequence` (see [`Dofs::validate`]).
     pub fn new(sequence: Sequence, dofs: Dofs) -> Result<Self, crate::dofs::DofsError> {
         dofs.validate(sequence)?;
-        Ok(Self { sequence, dofs, prev: None, prev2: None })
+        Ok(Self {
+            sequence,
+            dofs,
+            prev: None,
+            prev2: None,
+        })
     }
 
     /// Marks a gap (a frame without a rotation): continuity is kept with the last valid frame,
@@ -82,7 +87,11 @@ impl Tracker {
             (Some(prev), false) => {
                 let one = unwrap_all(d.first.to_array(), prev);
                 let two = unwrap_all(d.second.to_array(), prev);
-                let pick = if distance(one, prev) <= distance(two, prev) { one } else { two };
+                let pick = if distance(one, prev) <= distance(two, prev) {
+                    one
+                } else {
+                    two
+                };
                 (pick, false)
             }
             (_, true) => (self.split_at_lock(r, d.first.theta, prediction), true),
@@ -93,7 +102,11 @@ impl Tracker {
             angles[1].cos().abs() < NEAR_LOCK_RAD.sin()
         };
         self.push(angles);
-        Tracked { angles: EulerAngles::from_array(angles), gimbal_lock: lock, near_lock }
+        Tracked {
+            angles: EulerAngles::from_array(angles),
+            gimbal_lock: lock,
+            near_lock,
+        }
     }
 
     fn next_reduced(&mut self, r: &Matrix3<f64>) -> Tracked {
@@ -106,7 +119,11 @@ impl Tracker {
             }
         }
         self.push(a);
-        Tracked { angles: EulerAngles::from_array(a), gimbal_lock: false, near_lock: false }
+        Tracked {
+            angles: EulerAngles::from_array(a),
+            gimbal_lock: false,
+            near_lock: false,
+        }
     }
 
     fn push(&mut self, a: [f64; 3]) {
@@ -138,8 +155,8 @@ impl Tracker {
         let c0 = unwrap(seq.third_given(r, a0, theta), pred[2]);
         // At lock, c(a + Δ) = c(a) + k·Δ with k = ±1, depending on the sequence and the sign
         // of the lock: measure it.
-        let k = (wrap(seq.third_given(r, a0 + 0.5, theta) - seq.third_given(r, a0, theta)))
-            .signum();
+        let k =
+            (wrap(seq.third_given(r, a0 + 0.5, theta) - seq.third_given(r, a0, theta))).signum();
         let delta = -k * (c0 - pred[2]) / 2.0;
         let a = a0 + delta;
         let c = unwrap(seq.third_given(r, a, theta), pred[2]);

@@ -61,7 +61,9 @@ pub enum CalibrationError {
         index: usize,
     },
     /// All control points lie in one plane (or on one line): the DLT is then not determined.
-    #[error("the control points are coplanar (thickness/extent = {ratio:.2e}); DLT needs a 3-D calibration object")]
+    #[error(
+        "the control points are coplanar (thickness/extent = {ratio:.2e}); DLT needs a 3-D calibration object"
+    )]
     Coplanar {
         /// Smallest over largest singular value of the centred points.
         ratio: f64,
@@ -83,7 +85,11 @@ impl Camera {
     /// The 3×4 projection matrix `[L1 L2 L3 L4; L5 L6 L7 L8; L9 L10 L11 1]`.
     pub fn projection(&self) -> [[f64; 4]; 3] {
         let l = &self.l;
-        [[l[0], l[1], l[2], l[3]], [l[4], l[5], l[6], l[7]], [l[8], l[9], l[10], 1.0]]
+        [
+            [l[0], l[1], l[2], l[3]],
+            [l[4], l[5], l[6], l[7]],
+            [l[8], l[9], l[10], 1.0],
+        ]
     }
 
     /// Image position of a lab point, or `None` when it lies in the camera's focal plane.
@@ -134,7 +140,9 @@ impl Camera {
 /// degenerate system, or a lab origin in the focal plane.
 pub fn calibrate(points: &[ControlPoint]) -> Result<Calibration, CalibrationError> {
     if points.len() < 6 {
-        return Err(CalibrationError::TooFewPoints { found: points.len() });
+        return Err(CalibrationError::TooFewPoints {
+            found: points.len(),
+        });
     }
     if let Some(index) = points
         .iter()
@@ -161,7 +169,10 @@ pub fn calibrate(points: &[ControlPoint]) -> Result<Calibration, CalibrationErro
         }
     }
     let svd = a.svd(false, true);
-    let v_t = svd.v_t.as_ref().ok_or(CalibrationError::Degenerate { ratio: 0.0 })?;
+    let v_t = svd
+        .v_t
+        .as_ref()
+        .ok_or(CalibrationError::Degenerate { ratio: 0.0 })?;
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]));
     let (smallest, next) = (svd.singular_values[order[0]], svd.singular_values[order[1]]);
@@ -171,7 +182,9 @@ pub fn calibrate(points: &[ControlPoint]) -> Result<Calibration, CalibrationErro
     }
     let h = v_t.row(order[0]);
     let p_norm = nalgebra::Matrix3x4::from_fn(|r, c| h[4 * r + c]);
-    let t2_inv = t2.try_inverse().ok_or(CalibrationError::Degenerate { ratio })?;
+    let t2_inv = t2
+        .try_inverse()
+        .ok_or(CalibrationError::Degenerate { ratio })?;
     let p = t2_inv * p_norm * t3;
     let scale = p[(2, 3)];
     if scale.abs() < 1e-12 * p.norm() {
@@ -191,14 +204,21 @@ pub fn calibrate(points: &[ControlPoint]) -> Result<Calibration, CalibrationErro
         })
         .collect();
     let rms_px = (residuals_px.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt();
-    Ok(Calibration { camera, residuals_px, rms_px })
+    Ok(Calibration {
+        camera,
+        residuals_px,
+        rms_px,
+    })
 }
 
 /// Similarity moving the 3-D points' centroid to the origin with mean distance √3, and the
 /// thickness of the point cloud (smallest over largest singular value of the centred points).
 fn normalise_3d(points: &[ControlPoint]) -> (Matrix4<f64>, f64) {
     let n = points.len() as f64;
-    let c = points.iter().fold(Vector3::zeros(), |s, p| s + Vector3::from(p.world)) / n;
+    let c = points
+        .iter()
+        .fold(Vector3::zeros(), |s, p| s + Vector3::from(p.world))
+        / n;
     let mut cov = Matrix3::zeros();
     let mut dist = 0.0;
     for p in points {
@@ -209,9 +229,28 @@ fn normalise_3d(points: &[ControlPoint]) -> (Matrix4<f64>, f64) {
     let ev = cov.symmetric_eigenvalues();
     let (lo, hi) = (ev.min().max(0.0).sqrt(), ev.max().max(0.0).sqrt());
     let spread = if hi > 0.0 { lo / hi } else { 0.0 };
-    let s = if dist > 0.0 { 3f64.sqrt() * n / dist } else { 1.0 };
+    let s = if dist > 0.0 {
+        3f64.sqrt() * n / dist
+    } else {
+        1.0
+    };
     let t = Matrix4::new(
-        s, 0.0, 0.0, -s * c.x, 0.0, s, 0.0, -s * c.y, 0.0, 0.0, s, -s * c.z, 0.0, 0.0, 0.0, 1.0,
+        s,
+        0.0,
+        0.0,
+        -s * c.x,
+        0.0,
+        s,
+        0.0,
+        -s * c.y,
+        0.0,
+        0.0,
+        s,
+        -s * c.z,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
     );
     (t, spread)
 }
@@ -219,10 +258,18 @@ fn normalise_3d(points: &[ControlPoint]) -> (Matrix4<f64>, f64) {
 /// Similarity moving the image points' centroid to the origin with mean distance √2.
 fn normalise_2d(points: &[ControlPoint]) -> Matrix3<f64> {
     let n = points.len() as f64;
-    let (cu, cv) = points.iter().fold((0.0, 0.0), |(a, b), p| (a + p.image[0], b + p.image[1]));
+    let (cu, cv) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.image[0], b + p.image[1]));
     let (cu, cv) = (cu / n, cv / n);
-    let dist: f64 =
-        points.iter().map(|p| ((p.image[0] - cu).powi(2) + (p.image[1] - cv).powi(2)).sqrt()).sum();
-    let s = if dist > 0.0 { 2f64.sqrt() * n / dist } else { 1.0 };
+    let dist: f64 = points
+        .iter()
+        .map(|p| ((p.image[0] - cu).powi(2) + (p.image[1] - cv).powi(2)).sqrt())
+        .sum();
+    let s = if dist > 0.0 {
+        2f64.sqrt() * n / dist
+    } else {
+        1.0
+    };
     Matrix3::new(s, 0.0, -s * cu, 0.0, s, -s * cv, 0.0, 0.0, 1.0)
 }

@@ -40,7 +40,11 @@ pub enum DofsError {
 
 impl Dofs {
     /// All three rotations.
-    pub const ALL: Self = Self { phi: true, theta: true, psi: true };
+    pub const ALL: Self = Self {
+        phi: true,
+        theta: true,
+        psi: true,
+    };
 
     /// The selection as an array `[phi, theta, psi]`.
     pub const fn to_array(self) -> [bool; 3] {
@@ -49,7 +53,11 @@ impl Dofs {
 
     /// From an array `[phi, theta, psi]`.
     pub const fn from_array(a: [bool; 3]) -> Self {
-        Self { phi: a[0], theta: a[1], psi: a[2] }
+        Self {
+            phi: a[0],
+            theta: a[1],
+            psi: a[2],
+        }
     }
 
     /// Number of selected rotations.
@@ -91,14 +99,18 @@ impl Dofs {
     pub(crate) fn reduced_angles(self, sequence: Sequence, r: &Matrix3<f64>) -> [f64; 3] {
         let axes = sequence.axes();
         let on = self.to_array();
-        let picked: Vec<usize> = (0..3).filter(|n| on[*n]).collect();
         let mut out = [f64::NAN; 3];
-        match picked.as_slice() {
-            [n] => out[*n] = angle_about(r, axes[*n]),
-            [n1, n2] => {
-                let (first, second) = two_axis_angles(axes[*n1], axes[*n2], r);
-                out[*n1] = first;
-                out[*n2] = second;
+        match on {
+            [true, false, false] | [false, true, false] | [false, false, true] => {
+                let n = on.iter().position(|b| *b).unwrap_or(0);
+                out[n] = angle_about(r, axes[n]);
+            }
+            [false, true, true] | [true, false, true] | [true, true, false] => {
+                let n1 = on.iter().position(|b| *b).unwrap_or(0);
+                let n2 = on.iter().rposition(|b| *b).unwrap_or(2);
+                let (first, second) = two_axis_angles(axes[n1], axes[n2], r);
+                out[n1] = first;
+                out[n2] = second;
             }
             _ => {}
         }

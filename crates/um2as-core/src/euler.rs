@@ -149,7 +149,10 @@ impl Sequence {
 
     /// The name as three upper-case letters, e.g. `"ZXY"`.
     pub fn name(self) -> String {
-        self.axes().iter().map(|a| a.letter().to_ascii_uppercase()).collect()
+        self.axes()
+            .iter()
+            .map(|a| a.letter().to_ascii_uppercase())
+            .collect()
     }
 
     /// Parses three axis letters (case-insensitive: all sequences here are intrinsic).
@@ -167,7 +170,9 @@ impl Sequence {
     /// ```
     pub fn matrix(self, angles: EulerAngles) -> Matrix3<f64> {
         let [a, b, c] = self.axes();
-        rotation_about(a, angles.phi) * rotation_about(b, angles.theta) * rotation_about(c, angles.psi)
+        rotation_about(a, angles.phi)
+            * rotation_about(b, angles.theta)
+            * rotation_about(c, angles.psi)
     }
 
     /// Axis indices (i, j, k) and parity sign of the permutation: for Cardan sequences `k` is the
@@ -194,13 +199,21 @@ impl Sequence {
             if sb < LOCK_SIN {
                 let c = self.third_given(r, 0.0, b);
                 let a = EulerAngles::new(0.0, b, c);
-                return Decomposition { first: a, second: a, gimbal_lock: true };
+                return Decomposition {
+                    first: a,
+                    second: a,
+                    gimbal_lock: true,
+                };
             }
             let a = r[(j, i)].atan2(-s * r[(k, i)]);
             let c = r[(i, j)].atan2(s * r[(i, k)]);
             let one = EulerAngles::new(a, b, c);
             let two = EulerAngles::new(wrap(a + PI), -b, wrap(c + PI));
-            Decomposition { first: one, second: two, gimbal_lock: false }
+            Decomposition {
+                first: one,
+                second: two,
+                gimbal_lock: false,
+            }
         } else {
             let sb = (s * r[(i, k)]).clamp(-1.0, 1.0);
             let cb = (r[(i, i)].powi(2) + r[(i, j)].powi(2)).sqrt();
@@ -208,14 +221,22 @@ impl Sequence {
             if cb < LOCK_SIN {
                 let c = self.third_given(r, 0.0, b);
                 let a = EulerAngles::new(0.0, b, c);
-                return Decomposition { first: a, second: a, gimbal_lock: true };
+                return Decomposition {
+                    first: a,
+                    second: a,
+                    gimbal_lock: true,
+                };
             }
             let a = (-s * r[(j, k)]).atan2(r[(k, k)]);
             let c = (-s * r[(i, j)]).atan2(r[(i, i)]);
             let one = EulerAngles::new(a, b, c);
             let second_b = if b >= 0.0 { PI - b } else { -PI - b };
             let two = EulerAngles::new(wrap(a + PI), second_b, wrap(c + PI));
-            Decomposition { first: one, second: two, gimbal_lock: false }
+            Decomposition {
+                first: one,
+                second: two,
+                gimbal_lock: false,
+            }
         }
     }
 
@@ -284,7 +305,11 @@ impl EulerAngles {
 
     /// The angles in degrees, `[phi, theta, psi]`.
     pub fn to_degrees(self) -> [f64; 3] {
-        [self.phi.to_degrees(), self.theta.to_degrees(), self.psi.to_degrees()]
+        [
+            self.phi.to_degrees(),
+            self.theta.to_degrees(),
+            self.psi.to_degrees(),
+        ]
     }
 
     /// The angles as an array, radians.

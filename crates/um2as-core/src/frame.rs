@@ -158,8 +158,16 @@ impl FrameDefinition {
         let fb = vec![front.to_owned(), back.to_owned()];
         Self::Axes {
             origin: fb.clone(),
-            primary: AxisDefinition { axis: Axis::X, from: vec![back.into()], to: vec![front.into()] },
-            secondary: AxisDefinition { axis: Axis::Y, from: fb, to: vec![y.to_owned()] },
+            primary: AxisDefinition {
+                axis: Axis::X,
+                from: vec![back.into()],
+                to: vec![front.into()],
+            },
+            secondary: AxisDefinition {
+                axis: Axis::Y,
+                from: fb,
+                to: vec![y.to_owned()],
+            },
         }
     }
 
@@ -169,7 +177,11 @@ impl FrameDefinition {
         let fb = vec![front.to_owned(), back.to_owned()];
         Self::Axes {
             origin: fb.clone(),
-            primary: AxisDefinition { axis: Axis::X, from: vec![back.into()], to: vec![front.into()] },
+            primary: AxisDefinition {
+                axis: Axis::X,
+                from: vec![back.into()],
+                to: vec![front.into()],
+            },
             secondary: AxisDefinition {
                 axis: Axis::Y,
                 from: fb,
@@ -181,7 +193,11 @@ impl FrameDefinition {
     /// Every marker label the definition uses, each once, in order of first use.
     pub fn labels(&self) -> Vec<&str> {
         let all: Vec<&str> = match self {
-            Self::Axes { origin, primary, secondary } => origin
+            Self::Axes {
+                origin,
+                primary,
+                secondary,
+            } => origin
                 .iter()
                 .chain(&primary.from)
                 .chain(&primary.to)
@@ -215,11 +231,17 @@ impl FrameDefinition {
             }
             labels
                 .iter()
-                .map(|l| index_of(l).ok_or_else(|| DefinitionError::UnknownMarker { label: l.clone() }))
+                .map(|l| {
+                    index_of(l).ok_or_else(|| DefinitionError::UnknownMarker { label: l.clone() })
+                })
                 .collect()
         };
         match self {
-            Self::Axes { origin, primary, secondary } => {
+            Self::Axes {
+                origin,
+                primary,
+                secondary,
+            } => {
                 if primary.axis == secondary.axis {
                     return Err(DefinitionError::SameAxis(primary.axis));
                 }
@@ -239,14 +261,18 @@ impl FrameDefinition {
             }
             Self::Cluster { markers } => {
                 if markers.len() < 3 {
-                    return Err(DefinitionError::ClusterTooSmall { found: markers.len() });
+                    return Err(DefinitionError::ClusterTooSmall {
+                        found: markers.len(),
+                    });
                 }
                 let idx = markers
                     .iter()
                     .map(|m| {
                         index_of(&m.label)
                             .map(|i| (i, Vector3::from(m.position)))
-                            .ok_or_else(|| DefinitionError::UnknownMarker { label: m.label.clone() })
+                            .ok_or_else(|| DefinitionError::UnknownMarker {
+                                label: m.label.clone(),
+                            })
                     })
                     .collect::<Result<_, _>>()?;
                 Ok(ResolvedFrame::Cluster { markers: idx })
@@ -260,8 +286,18 @@ impl ResolvedFrame {
     pub fn markers(&self) -> Vec<usize> {
         let mut out = Vec::new();
         match self {
-            Self::Axes { origin, primary, secondary } => {
-                for i in origin.iter().chain(&primary.1).chain(&primary.2).chain(&secondary.1).chain(&secondary.2) {
+            Self::Axes {
+                origin,
+                primary,
+                secondary,
+            } => {
+                for i in origin
+                    .iter()
+                    .chain(&primary.1)
+                    .chain(&primary.2)
+                    .chain(&secondary.1)
+                    .chain(&secondary.2)
+                {
                     if !out.contains(i) {
                         out.push(*i);
                     }
@@ -288,12 +324,19 @@ impl ResolvedFrame {
     /// [`FrameError`] for a missing marker, coincident or collinear markers.
     pub fn build(&self, frame: &[f64]) -> Result<Pose, FrameError> {
         match self {
-            Self::Axes { origin, primary, secondary } => {
+            Self::Axes {
+                origin,
+                primary,
+                secondary,
+            } => {
                 let o = mean(frame, origin)?;
                 let p = mean(frame, &primary.2)? - mean(frame, &primary.1)?;
                 let q = mean(frame, &secondary.2)? - mean(frame, &secondary.1)?;
                 let rotation = axes_from(primary.0, p, secondary.0, q)?;
-                Ok(Pose { rotation, origin: o })
+                Ok(Pose {
+                    rotation,
+                    origin: o,
+                })
             }
             Self::Cluster { markers } => fit_cluster(frame, markers),
         }
@@ -302,7 +345,11 @@ impl ResolvedFrame {
 
 fn marker(frame: &[f64], i: usize) -> Result<Vector3<f64>, FrameError> {
     let v = Vector3::new(frame[3 * i], frame[3 * i + 1], frame[3 * i + 2]);
-    if v.iter().all(|c| c.is_finite()) { Ok(v) } else { Err(FrameError::MissingMarker { marker: i }) }
+    if v.iter().all(|c| c.is_finite()) {
+        Ok(v)
+    } else {
+        Err(FrameError::MissingMarker { marker: i })
+    }
 }
 
 fn mean(frame: &[f64], idx: &[usize]) -> Result<Vector3<f64>, FrameError> {
@@ -325,16 +372,26 @@ pub fn unit(v: Vector3<f64>) -> Option<Vector3<f64>> {
 /// # Errors
 /// [`FrameError::Coincident`] when `p` is zero; [`FrameError::Collinear`] when `q` is parallel
 /// to `p` (sine of their angle below [`COLLINEAR_SIN`]).
-pub fn axes_from(a: Axis, p: Vector3<f64>, b: Axis, q: Vector3<f64>) -> Result<Matrix3<f64>, FrameError> {
+pub fn axes_from(
+    a: Axis,
+    p: Vector3<f64>,
+    b: Axis,
+    q: Vector3<f64>,
+) -> Result<Matrix3<f64>, FrameError> {
     let e1 = unit(p).ok_or(FrameError::Coincident)?;
     let q_perp = q - e1 * e1.dot(&q);
     let qn = q.norm();
-    if !(q_perp.norm() > COLLINEAR_SIN * qn) {
+    // NaN counts as collinear, hence the comparison written to be false for NaN.
+    if q_perp.norm().partial_cmp(&(COLLINEAR_SIN * qn)) != Some(std::cmp::Ordering::Greater) {
         return Err(FrameError::Collinear);
     }
     let e2 = unit(q_perp).ok_or(FrameError::Collinear)?;
     let (ai, bi) = (a.index(), b.index());
-    let e3 = if bi == (ai + 1) % 3 { e1.cross(&e2) } else { e2.cross(&e1) };
+    let e3 = if bi == (ai + 1) % 3 {
+        e1.cross(&e2)
+    } else {
+        e2.cross(&e1)
+    };
     let mut m = Matrix3::zeros();
     m.set_column(ai, &e1);
     m.set_column(bi, &e2);
@@ -346,7 +403,8 @@ pub fn axes_from(a: Axis, p: Vector3<f64>, b: Axis, q: Vector3<f64>) -> Result<M
 /// segment-frame positions onto the measured ones, using the markers present in this frame.
 fn fit_cluster(frame: &[f64], markers: &[(usize, Vector3<f64>)]) -> Result<Pose, FrameError> {
     let mut first_missing = None;
-    let mut present: [(Vector3<f64>, Vector3<f64>); 64] = [(Vector3::zeros(), Vector3::zeros()); 64];
+    let mut present: [(Vector3<f64>, Vector3<f64>); 64] =
+        [(Vector3::zeros(), Vector3::zeros()); 64];
     let mut n = 0;
     for &(i, local) in markers.iter().take(64) {
         match marker(frame, i) {
@@ -363,7 +421,11 @@ fn fit_cluster(frame: &[f64], markers: &[(usize, Vector3<f64>)]) -> Result<Pose,
         return Err(first_missing.unwrap_or(FrameError::Collinear));
     }
     let pts = &present[..n];
-    let (lc, mc) = pts.iter().fold((Vector3::zeros(), Vector3::zeros()), |(a, b), (l, m)| (a + l, b + m));
+    let (lc, mc) = pts
+        .iter()
+        .fold((Vector3::zeros(), Vector3::zeros()), |(a, b), (l, m)| {
+            (a + l, b + m)
+        });
     let (lc, mc) = (lc / n as f64, mc / n as f64);
     let mut h = Matrix3::zeros();
     for (l, m) in pts {
@@ -377,12 +439,19 @@ fn fit_cluster(frame: &[f64], markers: &[(usize, Vector3<f64>)]) -> Result<Pose,
     let (k_min, _) = sv.argmin();
     let (s_max, s_min) = (sv.max(), sv.min());
     let s_mid = sv.sum() - s_max - s_min;
-    if !(s_mid > COLLINEAR_SIN * s_max) {
-        return Err(if s_max > 0.0 { FrameError::Collinear } else { FrameError::Coincident });
+    if s_mid.partial_cmp(&(COLLINEAR_SIN * s_max)) != Some(std::cmp::Ordering::Greater) {
+        return Err(if s_max > 0.0 {
+            FrameError::Collinear
+        } else {
+            FrameError::Coincident
+        });
     }
     // The reflection fix belongs on the smallest singular value's direction.
     let mut diag = Vector3::new(1.0, 1.0, 1.0);
     diag[k_min] = (u * v_t).determinant().signum();
     let rotation = u * Matrix3::from_diagonal(&diag) * v_t;
-    Ok(Pose { rotation, origin: mc - rotation * lc })
+    Ok(Pose {
+        rotation,
+        origin: mc - rotation * lc,
+    })
 }

@@ -115,6 +115,6 @@ pub mod frame;
 pub mod io;
 pub mod model;
 pub mod reconstruct;
-pub mod triangulate;
 pub mod trial;
+pub mod triangulate;
 pub mod units;

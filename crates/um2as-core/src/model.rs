@@ -127,7 +127,12 @@ impl BodyModel {
     /// [`ModelError`] for duplicate ids, unknown segments, or impossible default rotations.
     pub fn validate(&self) -> Result<(), ModelError> {
         let mut seen: Vec<&str> = Vec::new();
-        for id in self.segments.iter().map(|s| &s.id).chain(self.joints.iter().map(|j| &j.id)) {
+        for id in self
+            .segments
+            .iter()
+            .map(|s| &s.id)
+            .chain(self.joints.iter().map(|j| &j.id))
+        {
             if seen.contains(&id.as_str()) {
                 return Err(ModelError::DuplicateId(id.clone()));
             }
@@ -136,12 +141,18 @@ impl BodyModel {
         for j in &self.joints {
             for seg in [&j.proximal, &j.distal] {
                 if !(seg == LAB && seg == &j.proximal) && self.segment(seg).is_none() {
-                    return Err(ModelError::UnknownSegment { joint: j.id.clone(), segment: seg.clone() });
+                    return Err(ModelError::UnknownSegment {
+                        joint: j.id.clone(),
+                        segment: seg.clone(),
+                    });
                 }
             }
             j.dofs
                 .validate(j.sequence)
-                .map_err(|source| ModelError::Dofs { joint: j.id.clone(), source })?;
+                .map_err(|source| ModelError::Dofs {
+                    joint: j.id.clone(),
+                    source,
+                })?;
         }
         Ok(())
     }

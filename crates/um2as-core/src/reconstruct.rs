@@ -2,8 +2,8 @@
 //! cameras that see it (see [`crate::triangulate`]).
 
 use crate::dlt::Camera;
-use crate::triangulate::{TriangulationError, triangulate};
 use crate::trial::{Trial, TrialError};
+use crate::triangulate::{TriangulationError, triangulate};
 use crate::units::LengthUnit;
 
 /// One camera's image coordinates of every marker: `frames × markers × (u, v)` in pixels,
@@ -21,7 +21,11 @@ pub struct Views {
 impl Views {
     /// Number of frames.
     pub fn frames(&self) -> usize {
-        if self.labels.is_empty() { 0 } else { self.uv.len() / (2 * self.labels.len()) }
+        if self.labels.is_empty() {
+            0
+        } else {
+            self.uv.len() / (2 * self.labels.len())
+        }
     }
 
     /// Image position of one marker in one frame.
@@ -74,9 +78,16 @@ pub struct Reconstruction {
 ///
 /// # Errors
 /// [`ReconstructError`] when cameras and views do not match.
-pub fn reconstruct(cameras: &[Camera], views: &[Views], unit: LengthUnit) -> Result<Reconstruction, ReconstructError> {
+pub fn reconstruct(
+    cameras: &[Camera],
+    views: &[Views],
+    unit: LengthUnit,
+) -> Result<Reconstruction, ReconstructError> {
     if cameras.len() != views.len() {
-        return Err(ReconstructError::CountMismatch { cameras: cameras.len(), views: views.len() });
+        return Err(ReconstructError::CountMismatch {
+            cameras: cameras.len(),
+            views: views.len(),
+        });
     }
     if cameras.len() < 2 {
         return Err(ReconstructError::TooFewCameras(cameras.len()));
@@ -113,5 +124,10 @@ pub fn reconstruct(cameras: &[Camera], views: &[Views], unit: LengthUnit) -> Res
         }
     }
     let trial = Trial::new(first.labels.clone(), first.rate_hz, unit, xyz)?;
-    Ok(Reconstruction { trial, rms_px, too_few_views, degenerate })
+    Ok(Reconstruction {
+        trial,
+        rms_px,
+        too_few_views,
+        degenerate,
+    })
 }

@@ -54,15 +54,24 @@ impl Trial {
         if labels.is_empty() {
             return Err(TrialError::NoMarkers);
         }
-        if positions.len() % (3 * labels.len()) != 0 {
-            return Err(TrialError::BadLength { len: positions.len(), markers: labels.len() });
+        if !positions.len().is_multiple_of(3 * labels.len()) {
+            return Err(TrialError::BadLength {
+                len: positions.len(),
+                markers: labels.len(),
+            });
         }
         let mut sorted: Vec<&String> = labels.iter().collect();
         sorted.sort();
         if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
             return Err(TrialError::DuplicateLabel(w[0].clone()));
         }
-        Ok(Self { labels, rate_hz, unit, first_frame: 1, positions })
+        Ok(Self {
+            labels,
+            rate_hz,
+            unit,
+            first_frame: 1,
+            positions,
+        })
     }
 
     /// The same trial with another number for its first frame (C3D files may start at any).
@@ -130,7 +139,9 @@ impl Trial {
 
     /// Number of frames in which the marker is missing.
     pub fn missing_frames(&self, marker: usize) -> usize {
-        (0..self.frames()).filter(|&f| self.position(f, marker)[0].is_nan()).count()
+        (0..self.frames())
+            .filter(|&f| self.position(f, marker)[0].is_nan())
+            .count()
     }
 
     /// Number of gaps (runs of missing frames) of a marker.

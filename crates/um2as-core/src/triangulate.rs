@@ -59,8 +59,14 @@ pub fn triangulate(views: &[(Camera, [f64; 2])]) -> Result<Triangulated, Triangu
         used += 1;
         let l = &cam.l;
         let rows = [
-            ([l[0] - u * l[8], l[1] - u * l[9], l[2] - u * l[10]], u - l[3]),
-            ([l[4] - v * l[8], l[5] - v * l[9], l[6] - v * l[10]], v - l[7]),
+            (
+                [l[0] - u * l[8], l[1] - u * l[9], l[2] - u * l[10]],
+                u - l[3],
+            ),
+            (
+                [l[4] - v * l[8], l[5] - v * l[9], l[6] - v * l[10]],
+                v - l[7],
+            ),
         ];
         for (a, b) in rows {
             for r in 0..3 {
@@ -82,7 +88,11 @@ pub fn triangulate(views: &[(Camera, [f64; 2])]) -> Result<Triangulated, Triangu
             sq += (q[0] - u).powi(2) + (q[1] - v).powi(2);
         }
     }
-    Ok(Triangulated { point, rms_px: (sq / used as f64).sqrt(), views: used })
+    Ok(Triangulated {
+        point,
+        rms_px: (sq / used as f64).sqrt(),
+        views: used,
+    })
 }
 
 /// Solves a symmetric 3×3 system by Cramer's rule; `None` when it is numerically singular.

@@ -12,7 +12,7 @@ mod c3d_common;
 
 use c3d_common::{Builder, Value, float, int, text};
 use proptest::prelude::*;
-use um2as_core::io::c3d::{self, C3dError};
+use um2as_core::io::c3d::{self, C3dError, C3dWarning};
 
 fn err(bytes: &[u8]) -> C3dError {
     match c3d::parse(bytes) {
@@ -303,6 +303,61 @@ fn unknown_units_are_refused_not_rescaled() {
     assert!(matches!(err(&b.build()), C3dError::UnsupportedUnit { value } if value == "cm"));
 }
 
+/// Regression: renaming n copies of one label searched `_2`, `_3`, … from the start for
+/// each copy (quadratic: 20 000 copies took minutes). Labels split over 79 `LABELSk`.
+#[test]
+fn regression_many_identical_labels_are_renamed_in_linear_time() {
+    let n: usize = 20_000;
+    let mut b = Builder::float(1, 0);
+    b.points = n as u16;
+    b.set("POINT", "USED", int(n as i16));
+    b.set("POINT", "LABELS", c3d_common::texts(1, &["A"; 255]));
+    for k in 2..=n.div_ceil(255) {
+        b.set(
+            "POINT",
+            &format!("LABELS{k}"),
+            c3d_common::texts(1, &["A"; 255]),
+        );
+    }
+    let f = c3d::parse(&b.build()).unwrap();
+    let labels = f.trial.labels();
+    assert_eq!(
+        (labels.len(), &labels[0][..], &labels[n - 1][..]),
+        (n, "A", "A_20000")
+    );
+    assert_eq!(f.warnings.len(), n - 1, "one LabelReplaced per copy");
+}
+
+/// Regression: duplicate detection and the `LABELS2…` lookup were quadratic in the number of
+/// parameters in a group. 60 000 parameters (a 1 MB section, so its block count byte is 0).
+#[test]
+fn regression_tens_of_thousands_of_parameters_parse_in_linear_time() {
+    let mut b = Builder::float(1, 1);
+    for k in 2..60_000 {
+        b.params.push((
+            "POINT".into(),
+            format!("LABELS{k}"),
+            Value::Raw(-1, vec![0, 1], vec![]),
+        ));
+    }
+    b.params.push(("POINT".into(), "LABELS9".into(), int(1))); // a duplicate
+    b.blocks = Some(0);
+    b.simple_frames(1);
+    let f = c3d::parse(&b.build()).unwrap();
+    assert_eq!(f.trial.labels(), ["M1"]);
+    assert_eq!(
+        f.parameters.group("POINT").unwrap().parameters.len(),
+        60_004
+    );
+    assert!(f.warnings.contains(&C3dWarning::DuplicateParameter {
+        name: "POINT:LABELS9".into()
+    }));
+    assert!(matches!(
+        f.warnings[0],
+        C3dWarning::ParameterBlockCountZero { .. }
+    ));
+}
+
 /// Deterministic garbage (a linear congruential generator).
 fn garbage(len: usize, seed: u64) -> Vec<u8> {
     let mut x = seed;
@@ -323,31 +378,32 @@ fn garbage_is_not_c3d() {
     assert!(matches!(err(&bytes), C3dError::NotC3d { found: 0x51 }));
 }
 
-/// Garbage behind a valid start (key, parameter block 2, Intel): the first parameter record
-/// of this garbage names a 0xD0-byte name… and the section header declares 0x6b blocks, past
-/// the end of the 4 kB file.
+/// Garbage behind a valid start (key, parameter block 2, Intel). First the section header's
+/// block count (garbage: 26) runs past the 4 kB file; with 2 blocks declared the garbage
+/// records end the section early, and the garbage header word 9 puts the data past the end.
 #[test]
-fn garbage_with_a_c3d_key_is_refused_at_the_parameter_section() {
+fn garbage_with_a_c3d_key_is_refused_at_the_first_impossible_claim() {
     let mut bytes = garbage(4096, 7);
     bytes[0] = 2;
     bytes[1] = 0x50;
     bytes[512 + 3] = 84;
     let e = err(&bytes);
     assert!(
-        matches!(e, C3dError::ParameterSectionTruncated { offset: 512, .. }),
-        "{e}"
-    );
-    bytes[512 + 2] = 2; // a section that fits: the records themselves are garbage
-    let e = err(&bytes);
-    assert!(
         matches!(
             e,
-            C3dError::ParameterRecordTruncated { .. }
-                | C3dError::MissingParameter { .. }
-                | C3dError::InvalidParameter { .. }
-                | C3dError::DataStartOutOfBounds { .. }
-                | C3dError::NoPoints
+            C3dError::ParameterSectionTruncated {
+                offset: 512,
+                blocks: 26,
+                ..
+            }
         ),
+        "{e}"
+    );
+    bytes[512 + 2] = 2;
+    let block = u32::from(u16::from_le_bytes([bytes[16], bytes[17]]));
+    let e = err(&bytes);
+    assert!(
+        matches!(e, C3dError::DataStartOutOfBounds { block: b, file_len: 4096, .. } if b == block),
         "{e}"
     );
 }

@@ -9,7 +9,8 @@ use um2as_core::triangulate::{TriangulationError, triangulate};
 /// A pinhole camera `distance` mm from the origin at azimuth `az` and elevation `el`, looking
 /// at the origin, focal length `f` pixels, principal point (640, 512).
 fn pinhole(az: f64, el: f64, distance: f64, f: f64) -> Camera {
-    let c = Vector3::new(el.cos() * az.cos(), el.sin(), el.cos() * az.sin()) * distance + Vector3::new(0.0, 1000.0, 0.0);
+    let c = Vector3::new(el.cos() * az.cos(), el.sin(), el.cos() * az.sin()) * distance
+        + Vector3::new(0.0, 1000.0, 0.0);
     let target = Vector3::new(0.0, 1000.0, 0.0);
     let fwd = (target - c) / (target - c).norm();
     let right = fwd.cross(&Vector3::y());
@@ -33,7 +34,12 @@ fn pinhole(az: f64, el: f64, distance: f64, f: f64) -> Camera {
 }
 
 fn camera() -> impl Strategy<Value = Camera> {
-    (0.0..std::f64::consts::TAU, -0.3f64..0.5, 2000.0f64..4000.0, 800.0f64..2000.0)
+    (
+        0.0..std::f64::consts::TAU,
+        -0.3f64..0.5,
+        2000.0f64..4000.0,
+        800.0f64..2000.0,
+    )
         .prop_map(|(az, el, d, f)| pinhole(az, el, d, f))
 }
 
@@ -81,24 +87,65 @@ proptest! {
 #[test]
 fn calibration_refuses_too_few_coplanar_and_non_finite_points() {
     let cam = pinhole(0.5, 0.1, 2400.0, 1200.0);
-    let cp = |w: [f64; 3]| ControlPoint { world: w, image: cam.project(w).unwrap() };
-    let five: Vec<_> = (0..5).map(|i| cp([i as f64 * 100.0, 1000.0 + (i * i) as f64 * 30.0, 50.0 * i as f64])).collect();
-    assert_eq!(calibrate(&five), Err(CalibrationError::TooFewPoints { found: 5 }));
-    let flat: Vec<_> = (0..9).map(|i| cp([(i % 3) as f64 * 300.0, 1000.0 + (i / 3) as f64 * 300.0, 0.0])).collect();
-    assert!(matches!(calibrate(&flat), Err(CalibrationError::Coplanar { .. })));
-    let mut bad: Vec<_> = (0..8).map(|i| cp([(i & 1) as f64 * 500.0, 800.0 + (i & 2) as f64 * 250.0, (i & 4) as f64 * 125.0])).collect();
+    let cp = |w: [f64; 3]| ControlPoint {
+        world: w,
+        image: cam.project(w).unwrap(),
+    };
+    let five: Vec<_> = (0..5)
+        .map(|i| {
+            cp([
+                i as f64 * 100.0,
+                1000.0 + (i * i) as f64 * 30.0,
+                50.0 * i as f64,
+            ])
+        })
+        .collect();
+    assert_eq!(
+        calibrate(&five),
+        Err(CalibrationError::TooFewPoints { found: 5 })
+    );
+    let flat: Vec<_> = (0..9)
+        .map(|i| cp([(i % 3) as f64 * 300.0, 1000.0 + (i / 3) as f64 * 300.0, 0.0]))
+        .collect();
+    assert!(matches!(
+        calibrate(&flat),
+        Err(CalibrationError::Coplanar { .. })
+    ));
+    let mut bad: Vec<_> = (0..8)
+        .map(|i| {
+            cp([
+                (i & 1) as f64 * 500.0,
+                800.0 + (i & 2) as f64 * 250.0,
+                (i & 4) as f64 * 125.0,
+            ])
+        })
+        .collect();
     bad[3].image[1] = f64::NAN;
-    assert_eq!(calibrate(&bad), Err(CalibrationError::NonFinite { index: 3 }));
+    assert_eq!(
+        calibrate(&bad),
+        Err(CalibrationError::NonFinite { index: 3 })
+    );
 }
 
 #[test]
 fn triangulation_skips_missing_views_and_refuses_one_view() {
-    let (a, b, c) = (pinhole(0.0, 0.1, 2400.0, 1200.0), pinhole(1.5, 0.1, 2400.0, 1200.0), pinhole(3.0, 0.1, 2400.0, 1200.0));
+    let (a, b, c) = (
+        pinhole(0.0, 0.1, 2400.0, 1200.0),
+        pinhole(1.5, 0.1, 2400.0, 1200.0),
+        pinhole(3.0, 0.1, 2400.0, 1200.0),
+    );
     let p = [100.0, 900.0, -50.0];
-    let views = [(a, a.project(p).unwrap()), (b, [f64::NAN; 2]), (c, c.project(p).unwrap())];
+    let views = [
+        (a, a.project(p).unwrap()),
+        (b, [f64::NAN; 2]),
+        (c, c.project(p).unwrap()),
+    ];
     let t = triangulate(&views).unwrap();
     assert_eq!(t.views, 2);
     assert!((t.point[0] - 100.0).abs() < 1e-6);
     let one = [(a, a.project(p).unwrap()), (b, [f64::NAN, 3.0])];
-    assert_eq!(triangulate(&one), Err(TriangulationError::TooFewViews { found: 1 }));
+    assert_eq!(
+        triangulate(&one),
+        Err(TriangulationError::TooFewViews { found: 1 })
+    );
 }

@@ -7,22 +7,29 @@ use um2as_core::euler::{Axis, EulerAngles, Sequence};
 use um2as_core::frame::{AxisDefinition, ClusterMarker, FrameDefinition, FrameError, Pose};
 
 fn rotation() -> impl Strategy<Value = Matrix3<f64>> {
-    (-3.1f64..3.1, -1.5f64..1.5, -3.1f64..3.1).prop_map(|(a, b, c)| Sequence::ZXY.matrix(EulerAngles::new(a, b, c)))
+    (-3.1f64..3.1, -1.5f64..1.5, -3.1f64..3.1)
+        .prop_map(|(a, b, c)| Sequence::ZXY.matrix(EulerAngles::new(a, b, c)))
 }
 
 fn origin() -> impl Strategy<Value = Vector3<f64>> {
-    (-2000.0f64..2000.0, -2000.0f64..2000.0, -2000.0f64..2000.0).prop_map(|(x, y, z)| Vector3::new(x, y, z))
+    (-2000.0f64..2000.0, -2000.0f64..2000.0, -2000.0f64..2000.0)
+        .prop_map(|(x, y, z)| Vector3::new(x, y, z))
 }
 
 /// Places `local` markers by `pose` and returns (labels, flat positions).
 fn place(pose: &Pose, local: &[(&str, Vector3<f64>)]) -> (Vec<String>, Vec<f64>) {
     let labels = local.iter().map(|(l, _)| (*l).to_owned()).collect();
-    let xyz = local.iter().flat_map(|(_, p)| pose.transform(*p).iter().copied().collect::<Vec<_>>()).collect();
+    let xyz = local
+        .iter()
+        .flat_map(|(_, p)| pose.transform(*p).iter().copied().collect::<Vec<_>>())
+        .collect();
     (labels, xyz)
 }
 
 fn build(def: &FrameDefinition, labels: &[String], xyz: &[f64]) -> Result<Pose, FrameError> {
-    def.resolve(|l| labels.iter().position(|x| x == l)).unwrap().build(xyz)
+    def.resolve(|l| labels.iter().position(|x| x == l))
+        .unwrap()
+        .build(xyz)
 }
 
 proptest! {
@@ -91,12 +98,28 @@ fn any_axis_pair_is_right_handed() {
             }
             let def = FrameDefinition::Axes {
                 origin: vec!["o".into()],
-                primary: AxisDefinition { axis: a, from: vec!["o".into()], to: vec!["p".into()] },
-                secondary: AxisDefinition { axis: b, from: vec!["o".into()], to: vec!["q".into()] },
+                primary: AxisDefinition {
+                    axis: a,
+                    from: vec!["o".into()],
+                    to: vec!["p".into()],
+                },
+                secondary: AxisDefinition {
+                    axis: b,
+                    from: vec!["o".into()],
+                    to: vec!["q".into()],
+                },
             };
             let pose = build(&def, &labels, &xyz).unwrap();
-            assert!((pose.rotation.determinant() - 1.0).abs() < 1e-12, "{a:?} {b:?}");
-            assert!((pose.rotation.transpose() * pose.rotation - Matrix3::identity()).abs().max() < 1e-12);
+            assert!(
+                (pose.rotation.determinant() - 1.0).abs() < 1e-12,
+                "{a:?} {b:?}"
+            );
+            assert!(
+                (pose.rotation.transpose() * pose.rotation - Matrix3::identity())
+                    .abs()
+                    .max()
+                    < 1e-12
+            );
         }
     }
 }
@@ -106,11 +129,19 @@ fn degenerate_markers_give_typed_errors() {
     let def = FrameDefinition::three_marker("f", "b", "y");
     let labels: Vec<String> = ["f", "b", "y"].map(String::from).to_vec();
     let coincident = [1.0, 2.0, 3.0, 1.0, 2.0, 3.0, 0.0, 5.0, 0.0];
-    assert_eq!(build(&def, &labels, &coincident), Err(FrameError::Coincident));
+    assert_eq!(
+        build(&def, &labels, &coincident),
+        Err(FrameError::Coincident)
+    );
     let collinear = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 3.0, 0.0, 0.0];
     assert_eq!(build(&def, &labels, &collinear), Err(FrameError::Collinear));
     let missing = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, f64::NAN, f64::NAN, f64::NAN];
-    assert_eq!(build(&def, &labels, &missing), Err(FrameError::MissingMarker { marker: 2 }));
+    assert_eq!(
+        build(&def, &labels, &missing),
+        Err(FrameError::MissingMarker { marker: 2 })
+    );
     let unknown = def.resolve(|l| (l != "y").then_some(0));
-    assert!(matches!(unknown, Err(um2as_core::frame::DefinitionError::UnknownMarker { label }) if label == "y"));
+    assert!(
+        matches!(unknown, Err(um2as_core::frame::DefinitionError::UnknownMarker { label }) if label == "y")
+    );
 }

@@ -16,7 +16,11 @@ fn max_diff(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 /// the ±π seam where the two solutions' labels swap.
 fn principal(seq: Sequence) -> impl Strategy<Value = EulerAngles> {
     let edge = PI - 1e-3;
-    let middle = if seq.is_proper_euler() { 1e-3..PI - 1e-3 } else { -FRAC_PI_2 + 1e-3..FRAC_PI_2 - 1e-3 };
+    let middle = if seq.is_proper_euler() {
+        1e-3..PI - 1e-3
+    } else {
+        -FRAC_PI_2 + 1e-3..FRAC_PI_2 - 1e-3
+    };
     (-edge..edge, middle, -edge..edge).prop_map(|(a, b, c)| EulerAngles::new(a, b, c))
 }
 
@@ -69,7 +73,9 @@ fn default_sequence_is_eq_2_15() {
     assert_eq!(Sequence::default(), Sequence::ZXY);
     for (phi, theta, psi) in [(0.3, -0.7, 1.1), (-2.0, 1.2, 0.4), (3.0, 0.1, -2.9)] {
         let r = Sequence::ZXY.matrix(EulerAngles::new(phi, theta, psi));
-        let active = rotation_about(Axis::Z, phi) * rotation_about(Axis::X, theta) * rotation_about(Axis::Y, psi);
+        let active = rotation_about(Axis::Z, phi)
+            * rotation_about(Axis::X, theta)
+            * rotation_about(Axis::Y, psi);
         assert!(max_diff(&r, &active) < 1e-15);
         let (sf, cf) = f64::sin_cos(phi);
         let (st, ct) = f64::sin_cos(theta);
@@ -107,19 +113,33 @@ fn continuity_through_gimbal_lock_and_past_half_turns() {
     for k in 0..=400 {
         let s = k as f64 / 400.0;
         // θ: +10° → −250°; φ: −170° → +250°; ψ: +170° → −300° (offsets avoid exact lock).
-        let truth = EulerAngles::from_degrees(-170.0 + 420.0 * s, 10.0 - 260.0 * s + 0.37, 170.0 - 470.0 * s);
+        let truth = EulerAngles::from_degrees(
+            -170.0 + 420.0 * s,
+            10.0 - 260.0 * s + 0.37,
+            170.0 - 470.0 * s,
+        );
         let r = seq.matrix(truth);
         let got = t.next(&r);
         assert!(max_diff(&seq.matrix(got.angles), &r) < 1e-12, "frame {k}");
         let g = got.angles.to_array();
         if let Some(p) = prev {
             for n in 0..3 {
-                assert!((g[n] - p[n]).abs() < 5f64.to_radians(), "jump at frame {k}, angle {n}: {} → {}", p[n].to_degrees(), g[n].to_degrees());
+                assert!(
+                    (g[n] - p[n]).abs() < 5f64.to_radians(),
+                    "jump at frame {k}, angle {n}: {} → {}",
+                    p[n].to_degrees(),
+                    g[n].to_degrees()
+                );
             }
         }
         let want = truth.to_array();
         for n in 0..3 {
-            assert!((g[n] - want[n]).abs() < 1e-6, "frame {k} angle {n}: {} vs {}", g[n].to_degrees(), want[n].to_degrees());
+            assert!(
+                (g[n] - want[n]).abs() < 1e-6,
+                "frame {k} angle {n}: {} vs {}",
+                g[n].to_degrees(),
+                want[n].to_degrees()
+            );
         }
         prev = Some(g);
     }
@@ -130,7 +150,11 @@ fn continuity_through_gimbal_lock_and_past_half_turns() {
 #[test]
 fn exact_gimbal_lock_reproduces_the_rotation() {
     for seq in Sequence::ALL {
-        let lock = if seq.is_proper_euler() { 0.0 } else { FRAC_PI_2 };
+        let lock = if seq.is_proper_euler() {
+            0.0
+        } else {
+            FRAC_PI_2
+        };
         let mut t = Tracker::new(seq, Dofs::ALL).unwrap();
         // Start inside the principal range, cross the lock, leave it on the other side.
         let sign = if seq.is_proper_euler() { -1.0 } else { 1.0 };
@@ -140,14 +164,20 @@ fn exact_gimbal_lock_reproduces_the_rotation() {
             let truth = EulerAngles::new(0.2 + 0.01 * k as f64, lock + d, -0.3 + 0.02 * k as f64);
             let r = seq.matrix(truth);
             let g = t.next(&r);
-            assert!(max_diff(&seq.matrix(g.angles), &r) < 1e-12, "{seq:?} frame {k}");
+            assert!(
+                max_diff(&seq.matrix(g.angles), &r) < 1e-12,
+                "{seq:?} frame {k}"
+            );
             got.push(g);
         }
         assert!(got[2].gimbal_lock && got[2].near_lock, "{seq:?}");
         assert!(!got[0].gimbal_lock && got[0].near_lock);
         // The split at the lock follows the extrapolation of both angles: φ = 0.22, ψ = −0.26.
         let a = got[2].angles;
-        assert!((a.phi - 0.22).abs() < 1e-9 && (a.psi + 0.26).abs() < 1e-9, "{seq:?}: {a:?}");
+        assert!(
+            (a.phi - 0.22).abs() < 1e-9 && (a.psi + 0.26).abs() < 1e-9,
+            "{seq:?}: {a:?}"
+        );
     }
 }
 

@@ -18,7 +18,9 @@
 //! φ θ ψ per joint in degrees, written as the shortest decimal that reads back exactly.
 
 use crate::motion::Motion;
-use um2as_core::io::text::{TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim};
+use um2as_core::io::text::{
+    TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim,
+};
 
 use um2as_core::model::builtin::THESIS_JOINTS;
 
@@ -34,46 +36,110 @@ use um2as_core::model::builtin::THESIS_JOINTS;
 pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
     let mut it = lines(bytes).filter(|(_, l)| !trim(l).is_empty()).peekable();
     let mut count = |what: &str| -> Result<usize, TextError> {
-        let (n, l) = it.next().ok_or_else(|| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: what.into() }))?;
+        let (n, l) = it.next().ok_or_else(|| {
+            TextError::at(
+                1,
+                TextErrorKind::UnexpectedEnd {
+                    expected: what.into(),
+                },
+            )
+        })?;
         let s = String::from_utf8_lossy(trim(l)).into_owned();
-        s.parse::<usize>().map_err(|_| TextError::at(n, TextErrorKind::Header { expected: what.into(), found: shorten(&s) }))
+        s.parse::<usize>().map_err(|_| {
+            TextError::at(
+                n,
+                TextErrorKind::Header {
+                    expected: what.into(),
+                    found: shorten(&s),
+                },
+            )
+        })
     };
     let frames = count("the number of frames")?;
     let joints = count("the number of joints")?;
     if joints == 0 || joints > 64 {
-        return Err(TextError::at(2, TextErrorKind::Invalid(format!("the number of joints must be 1 to 64, found {joints}"))));
+        return Err(TextError::at(
+            2,
+            TextErrorKind::Invalid(format!(
+                "the number of joints must be 1 to 64, found {joints}"
+            )),
+        ));
     }
     let ids: Vec<String> = match it.peek() {
-        Some((_, l)) if l.iter().any(u8::is_ascii_alphabetic) && !l.eq_ignore_ascii_case(b"nan") => {
+        Some((_, l))
+            if l.iter().any(u8::is_ascii_alphabetic) && !l.eq_ignore_ascii_case(b"nan") =>
+        {
             let (n, l) = it.next().unwrap_or((3, b""));
-            let ids: Vec<String> = String::from_utf8_lossy(l).split_whitespace().map(str::to_owned).collect();
+            let ids: Vec<String> = String::from_utf8_lossy(l)
+                .split_whitespace()
+                .map(str::to_owned)
+                .collect();
             if ids.len() != joints {
-                return Err(TextError::at(n, TextErrorKind::FieldCount { expected: joints, found: ids.len() }));
+                return Err(TextError::at(
+                    n,
+                    TextErrorKind::FieldCount {
+                        expected: joints,
+                        found: ids.len(),
+                    },
+                ));
             }
             ids
         }
-        _ if joints <= THESIS_JOINTS.len() => THESIS_JOINTS[..joints].iter().map(|j| j.0.to_owned()).collect(),
-        _ => return Err(TextError::at(3, TextErrorKind::UnexpectedEnd { expected: "the joint ids".into() })),
+        _ if joints <= THESIS_JOINTS.len() => THESIS_JOINTS[..joints]
+            .iter()
+            .map(|j| j.0.to_owned())
+            .collect(),
+        _ => {
+            return Err(TextError::at(
+                3,
+                TextErrorKind::UnexpectedEnd {
+                    expected: "the joint ids".into(),
+                },
+            ));
+        }
     };
     let mut angles = Vec::with_capacity(frames.min(bytes.len()) * joints * 3);
     let mut seen = 0;
     for (n, l) in it {
-        let fields: Vec<&[u8]> = l.split(u8::is_ascii_whitespace).filter(|f| !f.is_empty()).collect();
+        let fields: Vec<&[u8]> = l
+            .split(u8::is_ascii_whitespace)
+            .filter(|f| !f.is_empty())
+            .collect();
         if fields.len() != 3 * joints {
-            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: 3 * joints, found: fields.len() }));
+            return Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: 3 * joints,
+                    found: fields.len(),
+                },
+            ));
         }
         for (k, f) in fields.iter().enumerate() {
             let v = parse_number(f).ok_or_else(|| {
-                TextError::at_field(n, k + 1, TextErrorKind::NotANumber { found: shorten(&String::from_utf8_lossy(f)) })
+                TextError::at_field(
+                    n,
+                    k + 1,
+                    TextErrorKind::NotANumber {
+                        found: shorten(&String::from_utf8_lossy(f)),
+                    },
+                )
             })?;
             angles.push(v.to_radians());
         }
         seen += 1;
     }
     if seen != frames {
-        return Err(TextError::at(1, TextErrorKind::Invalid(format!("the file says {frames} frames but has {seen}"))));
+        return Err(TextError::at(
+            1,
+            TextErrorKind::Invalid(format!("the file says {frames} frames but has {seen}")),
+        ));
     }
-    Ok(Motion { joints: ids, rate_hz, angles, root_path: None })
+    Ok(Motion {
+        joints: ids,
+        rate_hz,
+        angles,
+        root_path: None,
+    })
 }
 
 /// Writes a motion as an angle file (degrees, full precision).
@@ -81,7 +147,13 @@ pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
 /// # Errors
 /// Only the writer's I/O errors.
 pub fn write(motion: &Motion, mut out: impl std::io::Write) -> std::io::Result<()> {
-    let mut buf = format!("{}\n{}\n{}\n", motion.frames(), motion.joints.len(), motion.joints.join(" ")).into_bytes();
+    let mut buf = format!(
+        "{}\n{}\n{}\n",
+        motion.frames(),
+        motion.joints.len(),
+        motion.joints.join(" ")
+    )
+    .into_bytes();
     for row in motion.angles.chunks(3 * motion.joints.len().max(1)) {
         for (k, a) in row.iter().enumerate() {
             if k > 0 {
@@ -102,7 +174,9 @@ fn push_degrees(buf: &mut Vec<u8>, radians: f64) {
     if d.is_finite() {
         for digits in 0..17 {
             let s = format!("{d:.digits$}");
-            if s.parse::<f64>().is_ok_and(|v| v.to_radians().to_bits() == radians.to_bits()) {
+            if s.parse::<f64>()
+                .is_ok_and(|v| v.to_radians().to_bits() == radians.to_bits())
+            {
                 buf.extend_from_slice(s.as_bytes());
                 return;
             }

@@ -34,7 +34,13 @@ pub struct Rig {
 
 impl Default for Rig {
     fn default() -> Self {
-        Self { cameras: 2, target: [0.0, 1000.0, 0.0], distance_mm: 2400.0, focal_px: 1200.0, image: [1280.0, 1024.0] }
+        Self {
+            cameras: 2,
+            target: [0.0, 1000.0, 0.0],
+            distance_mm: 2400.0,
+            focal_px: 1200.0,
+            image: [1280.0, 1024.0],
+        }
     }
 }
 
@@ -50,8 +56,15 @@ pub fn place(rig: &Rig) -> Vec<VirtualCamera> {
                 std::f64::consts::TAU * k as f64 / n as f64
             };
             let t = Vector3::from(rig.target);
-            let c = t + Vector3::new(rig.distance_mm * az.cos(), 300.0, rig.distance_mm * az.sin());
-            VirtualCamera { centre: [c.x, c.y, c.z], camera: pinhole(c, t, rig) }
+            let c = t + Vector3::new(
+                rig.distance_mm * az.cos(),
+                300.0,
+                rig.distance_mm * az.sin(),
+            );
+            VirtualCamera {
+                centre: [c.x, c.y, c.z],
+                camera: pinhole(c, t, rig),
+            }
         })
         .collect()
 }
@@ -62,7 +75,17 @@ fn pinhole(c: Vector3<f64>, target: Vector3<f64>, rig: &Rig) -> Camera {
     let right = right / right.norm();
     let down = forward.cross(&right);
     let r = Matrix3::from_rows(&[right.transpose(), down.transpose(), forward.transpose()]);
-    let k = Matrix3::new(rig.focal_px, 0.0, rig.image[0] / 2.0, 0.0, rig.focal_px, rig.image[1] / 2.0, 0.0, 0.0, 1.0);
+    let k = Matrix3::new(
+        rig.focal_px,
+        0.0,
+        rig.image[0] / 2.0,
+        0.0,
+        rig.focal_px,
+        rig.image[1] / 2.0,
+        0.0,
+        0.0,
+        1.0,
+    );
     let t = -(r * c);
     let mut rt = Matrix3x4::zeros();
     rt.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
@@ -112,16 +135,30 @@ fn observe(cam: &Camera, p: [f64; 3], im: &Imaging, rng: &mut Rng) -> [f64; 2] {
         return [f64::NAN; 2];
     }
     match cam.project(p) {
-        Some([u, v]) if im.pixel_noise > 0.0 => [u + im.pixel_noise * rng.normal(), v + im.pixel_noise * rng.normal()],
+        Some([u, v]) if im.pixel_noise > 0.0 => [
+            u + im.pixel_noise * rng.normal(),
+            v + im.pixel_noise * rng.normal(),
+        ],
         Some(uv) => uv,
         None => [f64::NAN; 2],
     }
 }
 
 /// The calibration points as one camera sees them.
-pub fn image_points(cam: &Camera, points: &[(String, [f64; 3])], im: &Imaging, rng: &mut Rng) -> Vec<(String, [f64; 2])> {
-    let no_occlusion = Imaging { occlusion: 0.0, ..*im };
-    points.iter().map(|(l, p)| (l.clone(), observe(cam, *p, &no_occlusion, rng))).collect()
+pub fn image_points(
+    cam: &Camera,
+    points: &[(String, [f64; 3])],
+    im: &Imaging,
+    rng: &mut Rng,
+) -> Vec<(String, [f64; 2])> {
+    let no_occlusion = Imaging {
+        occlusion: 0.0,
+        ..*im
+    };
+    points
+        .iter()
+        .map(|(l, p)| (l.clone(), observe(cam, *p, &no_occlusion, rng)))
+        .collect()
 }
 
 /// Every marker of a trial as one camera sees it.
@@ -142,5 +179,9 @@ pub fn views(cam: &Camera, trial: &Trial, im: &Imaging, stream: u64) -> Views {
             uv.extend_from_slice(&observe(cam, trial.position(f, m), im, &mut rng));
         }
     }
-    Views { labels: trial.labels().to_vec(), rate_hz: trial.rate_hz(), uv }
+    Views {
+        labels: trial.labels().to_vec(),
+        rate_hz: trial.rate_hz(),
+        uv,
+    }
 }

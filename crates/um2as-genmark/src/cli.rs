@@ -85,17 +85,26 @@ pub enum CliError {
 }
 
 fn option(option: &'static str, message: impl Into<String>) -> CliError {
-    CliError::Option { option, message: message.into() }
+    CliError::Option {
+        option,
+        message: message.into(),
+    }
 }
 
 fn read(path: &Path) -> Result<Vec<u8>, CliError> {
-    std::fs::read(path).map_err(|e| CliError::Input { path: path.display().to_string(), message: e.to_string() })
+    std::fs::read(path).map_err(|e| CliError::Input {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
 }
 
 impl MarkersJob {
     fn validate(&self) -> Result<(), CliError> {
         if !(self.height_m > 0.5 && self.height_m < 2.6) {
-            return Err(option("height-m", format!("a body height in metres, 0.5 to 2.6, not {}", self.height_m)));
+            return Err(option(
+                "height-m",
+                format!("a body height in metres, 0.5 to 2.6, not {}", self.height_m),
+            ));
         }
         if !(self.rate_hz.is_finite() && self.rate_hz > 0.0) {
             return Err(option("rate-hz", "must be a positive number"));
@@ -125,22 +134,47 @@ pub fn run(job: Job) -> Result<String, CliError> {
             write_atomically(&output, None, |w| angle_input::write(&motion, w))?;
             if let Some(c) = &columns {
                 let table = motion_table(&motion);
-                write_atomically(c, None, |w| angle_file::write(&table, angle_file::Precision::Thesis, w))?;
+                write_atomically(c, None, |w| {
+                    angle_file::write(&table, angle_file::Precision::Thesis, w)
+                })?;
             }
-            Ok(format!("wrote {} ({} frames, 8 joints)", output.display(), motion.frames()))
+            Ok(format!(
+                "wrote {} ({} frames, 8 joints)",
+                output.display(),
+                motion.frames()
+            ))
         }
         Job::Markers(m) => {
             m.validate()?;
-            let model = builtin::by_name(&m.model)
-                .ok_or_else(|| option("model", format!("'{}' is not a built-in model ({})", m.model, builtin::NAMES.join(", "))))?;
+            let model = builtin::by_name(&m.model).ok_or_else(|| {
+                option(
+                    "model",
+                    format!(
+                        "'{}' is not a built-in model ({})",
+                        m.model,
+                        builtin::NAMES.join(", ")
+                    ),
+                )
+            })?;
             let bytes = read(&m.angles)?;
-            let motion = angle_input::parse(&bytes, m.rate_hz)
-                .map_err(|e| CliError::Input { path: m.angles.display().to_string(), message: e.to_string() })?;
+            let motion = angle_input::parse(&bytes, m.rate_hz).map_err(|e| CliError::Input {
+                path: m.angles.display().to_string(),
+                message: e.to_string(),
+            })?;
             let anthropometry = Anthropometry::from_height(m.height_m);
-            let skeleton = for_model(&model, &anthropometry).ok_or_else(|| option("model", "no geometry for this model"))?;
-            let trial = apply(&kinematics::generate(&model, &skeleton, &motion)?, &m.realism);
+            let skeleton = for_model(&model, &anthropometry)
+                .ok_or_else(|| option("model", "no geometry for this model"))?;
+            let trial = apply(
+                &kinematics::generate(&model, &skeleton, &motion)?,
+                &m.realism,
+            );
             write_trial(&trial, &m.output, Some(&m.angles))?;
-            Ok(format!("wrote {} ({} frames, {} markers, mm)", m.output.display(), trial.frames(), trial.markers()))
+            Ok(format!(
+                "wrote {} ({} frames, {} markers, mm)",
+                m.output.display(),
+                trial.frames(),
+                trial.markers()
+            ))
         }
         Job::Cameras(c) => cameras(&c),
     }
@@ -179,22 +213,43 @@ fn cameras(c: &CamerasJob) -> Result<String, CliError> {
         return Err(option("occlusion", "a probability in [0, 1)"));
     }
     let bytes = read(&c.trial)?;
-    let trial = tdc::parse(&bytes).map_err(|e| CliError::Input { path: c.trial.display().to_string(), message: e.to_string() })?;
+    let trial = tdc::parse(&bytes).map_err(|e| CliError::Input {
+        path: c.trial.display().to_string(),
+        message: e.to_string(),
+    })?;
     let trial = trial.converted_to(um2as_core::units::LengthUnit::Millimetre);
-    std::fs::create_dir_all(&c.output).map_err(|e| CliError::Input { path: c.output.display().to_string(), message: e.to_string() })?;
-    let rig = Rig { cameras: c.cameras, ..Rig::default() };
+    std::fs::create_dir_all(&c.output).map_err(|e| CliError::Input {
+        path: c.output.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let rig = Rig {
+        cameras: c.cameras,
+        ..Rig::default()
+    };
     let cams = place(&rig);
     let object = calibration_object(rig.target);
     let dir = &c.output;
-    write_atomically(&dir.join("points3d.csv"), Some(&c.trial), |w| calibration_files::write_points3d(&object, w))?;
+    write_atomically(&dir.join("points3d.csv"), Some(&c.trial), |w| {
+        calibration_files::write_points3d(&object, w)
+    })?;
     let mut rng = Rng::new(c.imaging.seed);
     for (k, cam) in cams.iter().enumerate() {
         let n = k + 1;
         let pts = image_points(&cam.camera, &object, &c.imaging, &mut rng);
-        write_atomically(&dir.join(format!("camera{n}_points2d.csv")), None, |w| calibration_files::write_points2d(&pts, w))?;
-        write_atomically(&dir.join(format!("camera{n}_true.camera.csv")), None, |w| calibration_files::write_camera(&cam.camera, w))?;
+        write_atomically(&dir.join(format!("camera{n}_points2d.csv")), None, |w| {
+            calibration_files::write_points2d(&pts, w)
+        })?;
+        write_atomically(&dir.join(format!("camera{n}_true.camera.csv")), None, |w| {
+            calibration_files::write_camera(&cam.camera, w)
+        })?;
         let v = views(&cam.camera, &trial, &c.imaging, n as u64);
-        write_atomically(&dir.join(format!("camera{n}_views.csv")), None, |w| calibration_files::write_views(&v, w))?;
+        write_atomically(&dir.join(format!("camera{n}_views.csv")), None, |w| {
+            calibration_files::write_views(&v, w)
+        })?;
     }
-    Ok(format!("wrote {} cameras' calibration points, true parameters and views into {}", cams.len(), dir.display()))
+    Ok(format!(
+        "wrote {} cameras' calibration points, true parameters and views into {}",
+        cams.len(),
+        dir.display()
+    ))
 }

@@ -26,7 +26,11 @@ fn side_degrees(p: f64) -> [[f64; 3]; 6] {
     [
         [10.0 + 20.0 * c, 4.0 * s, 4.0 * (TAU * p + 1.0).sin()],
         [-knee_flexion, 0.0, 3.0 * s],
-        [90.0 + 8.0 * (TAU * p + 0.5).sin() - 12.0 * bump(p, 0.62, 0.06), 2.0 * c, 0.0],
+        [
+            90.0 + 8.0 * (TAU * p + 0.5).sin() - 12.0 * bump(p, 0.62, 0.06),
+            2.0 * c,
+            0.0,
+        ],
         [-18.0 * c, -8.0, 5.0],
         [25.0 + 10.0 * (1.0 - c) / 2.0, 0.0, 10.0],
         [5.0 * s, 0.0, 0.0],
@@ -43,12 +47,24 @@ pub fn gait_motion(seconds: f64, rate_hz: f64) -> Motion {
         let p = (f as f64 / rate_hz / CYCLE_S).fract();
         let right = side_degrees(p);
         let left = side_degrees((p + 0.5).fract());
-        let mut rows = vec![[4.0 * (2.0 * TAU * p).sin(), 0.0, 6.0 * (TAU * p).sin()], [2.0 * (2.0 * TAU * p).sin(), 3.0 * (TAU * p).sin(), 5.0 * (TAU * p).sin()]];
+        let mut rows = vec![
+            [4.0 * (2.0 * TAU * p).sin(), 0.0, 6.0 * (TAU * p).sin()],
+            [
+                2.0 * (2.0 * TAU * p).sin(),
+                3.0 * (TAU * p).sin(),
+                5.0 * (TAU * p).sin(),
+            ],
+        ];
         rows.extend(right);
         rows.extend(left);
         angles.extend(rows.iter().flatten().map(|d| d.to_radians()));
     }
-    Motion { joints: model.joints.iter().map(|j| j.id.clone()).collect(), rate_hz, angles, root_path: None }
+    Motion {
+        joints: model.joints.iter().map(|j| j.id.clone()).collect(),
+        rate_hz,
+        angles,
+        root_path: None,
+    }
 }
 
 /// The demo trial: 6 s of gait-like motion of the whole-body model at 100 Hz, markers in mm,
@@ -70,7 +86,8 @@ pub fn gait_trial() -> (BodyModel, Trial) {
 pub fn test8_trial() -> (BodyModel, Trial) {
     let model = builtin::thesis();
     let sk = crate::skeleton::thesis(&Anthropometry::from_height(1.75));
-    let trial = kinematics::generate(&model, &sk, &test8::motion(50.0)).unwrap_or_else(|e| unreachable_demo(&e));
+    let trial = kinematics::generate(&model, &sk, &test8::motion(50.0))
+        .unwrap_or_else(|e| unreachable_demo(&e));
     (model, trial)
 }
 

@@ -43,9 +43,16 @@ pub type Poses = Vec<Option<(Matrix3<f64>, Vector3<f64>)>>;
 ///
 /// # Errors
 /// [`GenerateError`] when the model, the skeleton and the motion do not fit together.
-pub fn pose_frame(model: &BodyModel, skeleton: &Skeleton, motion: &Motion, frame: usize) -> Result<Poses, GenerateError> {
+pub fn pose_frame(
+    model: &BodyModel,
+    skeleton: &Skeleton,
+    motion: &Motion,
+    frame: usize,
+) -> Result<Poses, GenerateError> {
     let mut poses: Poses = vec![None; model.segments.len()];
-    let root = model.segment_index(&skeleton.root).ok_or_else(|| GenerateError::Unreachable(skeleton.root.clone()))?;
+    let root = model
+        .segment_index(&skeleton.root)
+        .ok_or_else(|| GenerateError::Unreachable(skeleton.root.clone()))?;
     let root_origin = match &motion.root_path {
         Some(p) => skeleton.root_origin + Vector3::from(p[frame.min(p.len().saturating_sub(1))]),
         None => skeleton.root_origin,
@@ -56,15 +63,24 @@ pub fn pose_frame(model: &BodyModel, skeleton: &Skeleton, motion: &Motion, frame
         let before = pending.len();
         let mut rest = Vec::new();
         for j in pending {
-            let (Some(p), Some(d)) = (model.segment_index(&j.proximal), model.segment_index(&j.distal)) else {
+            let (Some(p), Some(d)) = (
+                model.segment_index(&j.proximal),
+                model.segment_index(&j.distal),
+            ) else {
                 return Err(GenerateError::Unreachable(j.proximal.clone()));
             };
             let Some((rp, op)) = poses[p] else {
                 rest.push(j);
                 continue;
             };
-            let g = skeleton.joints.iter().find(|g| g.joint == j.id).ok_or_else(|| GenerateError::NoGeometry(j.id.clone()))?;
-            let reported = motion.column(&j.id).map_or([0.0; 3], |c| motion.get(frame, c));
+            let g = skeleton
+                .joints
+                .iter()
+                .find(|g| g.joint == j.id)
+                .ok_or_else(|| GenerateError::NoGeometry(j.id.clone()))?;
+            let reported = motion
+                .column(&j.id)
+                .map_or([0.0; 3], |c| motion.get(frame, c));
             let actual = [0, 1, 2].map(|n| reported[n] * j.signs[n].factor());
             let b = j.dofs.matrix(j.sequence, actual);
             let rd = rp * b;
@@ -92,7 +108,11 @@ pub fn pose_frame(model: &BodyModel, skeleton: &Skeleton, motion: &Motion, frame
 ///
 /// # Errors
 /// [`GenerateError`] when the model, the skeleton and the motion do not fit together.
-pub fn generate(model: &BodyModel, skeleton: &Skeleton, motion: &Motion) -> Result<Trial, GenerateError> {
+pub fn generate(
+    model: &BodyModel,
+    skeleton: &Skeleton,
+    motion: &Motion,
+) -> Result<Trial, GenerateError> {
     for id in &motion.joints {
         if model.joint(id).is_none() {
             return Err(GenerateError::UnknownJoint(id.clone()));
@@ -103,7 +123,10 @@ pub fn generate(model: &BodyModel, skeleton: &Skeleton, motion: &Motion) -> Resu
     for l in &labels {
         let found = skeleton.segments.iter().find_map(|s| {
             let seg = model.segment_index(&s.segment)?;
-            s.markers.iter().find(|(n, _)| n == l).map(|(_, p)| (seg, *p))
+            s.markers
+                .iter()
+                .find(|(n, _)| n == l)
+                .map(|(_, p)| (seg, *p))
         });
         carriers.push(found.ok_or_else(|| GenerateError::UnplacedMarker(l.clone()))?);
     }
@@ -112,9 +135,15 @@ pub fn generate(model: &BodyModel, skeleton: &Skeleton, motion: &Motion) -> Resu
     for f in 0..frames {
         let poses = pose_frame(model, skeleton, motion, f)?;
         for (seg, local) in &carriers {
-            let (r, o) = poses[*seg].ok_or_else(|| GenerateError::Unreachable(model.segments[*seg].id.clone()))?;
+            let (r, o) = poses[*seg]
+                .ok_or_else(|| GenerateError::Unreachable(model.segments[*seg].id.clone()))?;
             xyz.extend_from_slice((o + r * local).as_slice());
         }
     }
-    Ok(Trial::new(labels, motion.rate_hz, LengthUnit::Millimetre, xyz)?)
+    Ok(Trial::new(
+        labels,
+        motion.rate_hz,
+        LengthUnit::Millimetre,
+        xyz,
+    )?)
 }

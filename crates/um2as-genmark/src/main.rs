@@ -34,7 +34,9 @@ enum Command {
         columns: Option<PathBuf>,
     },
     /// Generates the markers of a model from an angle file.
-    #[command(after_help = "Example:\n  genmark markers test8.ang -o test8.tdc --model thesis --height-m 1.75 --noise-mm 0.5 --seed 1")]
+    #[command(
+        after_help = "Example:\n  genmark markers test8.ang -o test8.tdc --model thesis --height-m 1.75 --noise-mm 0.5 --seed 1"
+    )]
     Markers {
         /// The angle file (Fig. 4.4 layout, degrees).
         angles: PathBuf,
@@ -67,7 +69,9 @@ enum Command {
         seed: u64,
     },
     /// Films a trial with virtual DLT cameras: calibration object, true cameras and 2-D views.
-    #[command(after_help = "Example:\n  genmark cameras test8.tdc -o views/ --cameras 2 --pixel-noise 0.5 --seed 3")]
+    #[command(
+        after_help = "Example:\n  genmark cameras test8.tdc -o views/ --cameras 2 --pixel-noise 0.5 --seed 3"
+    )]
     Cameras {
         /// The trial to film (.tdc, mm).
         trial: PathBuf,
@@ -99,21 +103,47 @@ fn main() -> ExitCode {
     };
     let job = match command {
         Command::Test8 { output, columns } => cli::Job::Test8 { output, columns },
-        Command::Markers { angles, output, model, height_m, rate_hz, noise_mm, dropout, gap_frames, soft_tissue_mm, seed } => {
-            cli::Job::Markers(cli::MarkersJob {
-                angles,
-                output,
-                model,
-                height_m,
-                rate_hz,
-                realism: um2as_genmark::realism::Realism { noise_mm, dropout, gap_frames, soft_tissue_mm, seed },
-            })
-        }
-        Command::Cameras { trial, output, cameras, pixel_noise, occlusion, seed } => cli::Job::Cameras(cli::CamerasJob {
+        Command::Markers {
+            angles,
+            output,
+            model,
+            height_m,
+            rate_hz,
+            noise_mm,
+            dropout,
+            gap_frames,
+            soft_tissue_mm,
+            seed,
+        } => cli::Job::Markers(cli::MarkersJob {
+            angles,
+            output,
+            model,
+            height_m,
+            rate_hz,
+            realism: um2as_genmark::realism::Realism {
+                noise_mm,
+                dropout,
+                gap_frames,
+                soft_tissue_mm,
+                seed,
+            },
+        }),
+        Command::Cameras {
             trial,
             output,
             cameras,
-            imaging: um2as_genmark::cameras::Imaging { pixel_noise, occlusion, seed },
+            pixel_noise,
+            occlusion,
+            seed,
+        } => cli::Job::Cameras(cli::CamerasJob {
+            trial,
+            output,
+            cameras,
+            imaging: um2as_genmark::cameras::Imaging {
+                pixel_noise,
+                occlusion,
+                seed,
+            },
         }),
     };
     match cli::run(job) {

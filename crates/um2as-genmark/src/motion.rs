@@ -21,7 +21,11 @@ pub struct Motion {
 impl Motion {
     /// Number of frames.
     pub fn frames(&self) -> usize {
-        if self.joints.is_empty() { 0 } else { self.angles.len() / (3 * self.joints.len()) }
+        if self.joints.is_empty() {
+            0
+        } else {
+            self.angles.len() / (3 * self.joints.len())
+        }
     }
 
     /// `[φ, θ, ψ]` of one joint in one frame, radians.
@@ -47,13 +51,26 @@ pub struct Range {
 
 /// A smooth random trajectory for each joint: per rotation, a sum of three sinusoids of random
 /// frequency (0.1–1.5 Hz), phase and amplitude, scaled to stay inside its [`Range`].
-pub fn random_smooth(joints: &[String], ranges: &[[Range; 3]], frames: usize, rate_hz: f64, seed: u64) -> Motion {
+pub fn random_smooth(
+    joints: &[String],
+    ranges: &[[Range; 3]],
+    frames: usize,
+    rate_hz: f64,
+    seed: u64,
+) -> Motion {
     let mut rng = Rng::new(seed);
     let mut waves = Vec::new();
     for r in ranges {
         for rot in r {
-            let parts: Vec<(f64, f64, f64)> =
-                (0..3).map(|_| (rng.range(0.1, 1.5), rng.range(0.0, 2.0 * PI), rng.range(0.2, 1.0))).collect();
+            let parts: Vec<(f64, f64, f64)> = (0..3)
+                .map(|_| {
+                    (
+                        rng.range(0.1, 1.5),
+                        rng.range(0.0, 2.0 * PI),
+                        rng.range(0.2, 1.0),
+                    )
+                })
+                .collect();
             let total: f64 = parts.iter().map(|p| p.2).sum();
             waves.push((rot.centre, rot.amplitude / total, parts));
         }
@@ -62,8 +79,18 @@ pub fn random_smooth(joints: &[String], ranges: &[[Range; 3]], frames: usize, ra
     for f in 0..frames {
         let t = f as f64 / rate_hz;
         for (c, k, parts) in &waves {
-            angles.push(c + k * parts.iter().map(|(fr, ph, a)| a * (2.0 * PI * fr * t + ph).sin()).sum::<f64>());
+            angles.push(
+                c + k * parts
+                    .iter()
+                    .map(|(fr, ph, a)| a * (2.0 * PI * fr * t + ph).sin())
+                    .sum::<f64>(),
+            );
         }
     }
-    Motion { joints: joints.to_vec(), rate_hz, angles, root_path: None }
+    Motion {
+        joints: joints.to_vec(),
+        rate_hz,
+        angles,
+        root_path: None,
+    }
 }

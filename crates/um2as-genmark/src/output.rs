@@ -43,8 +43,14 @@ pub fn write_atomically(
             return Err(OutputError::WouldOverwriteInput(shown));
         }
     }
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| {
         let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&tmp)?);
@@ -55,7 +61,10 @@ pub fn write_atomically(
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    result.map_err(|source| OutputError::Io { path: shown, source })
+    result.map_err(|source| OutputError::Io {
+        path: shown,
+        source,
+    })
 }
 
 /// Writes a trial in the format its extension names.
@@ -63,7 +72,11 @@ pub fn write_atomically(
 /// # Errors
 /// [`OutputError`] for an unknown extension or an I/O failure.
 pub fn write_trial(trial: &Trial, path: &Path, input: Option<&Path>) -> Result<(), OutputError> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).unwrap_or_default();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
     match ext.as_str() {
         "tdc" => write_atomically(path, input, |w| um2as_core::io::tdc::write(trial, w)),
         _ => Err(OutputError::UnknownFormat(path.display().to_string())),

@@ -52,12 +52,23 @@ pub fn apply(trial: &Trial, r: &Realism) -> Trial {
     let mut xyz = trial.positions().to_vec();
     if r.soft_tissue_mm > 0.0 {
         let waves: Vec<[(f64, f64, f64); 2]> = (0..3 * markers)
-            .map(|_| [0, 1].map(|_| (rng.range(0.2, 1.0), rng.range(0.0, TAU), rng.range(0.3, 0.5))))
+            .map(|_| {
+                [0, 1].map(|_| {
+                    (
+                        rng.range(0.2, 1.0),
+                        rng.range(0.0, TAU),
+                        rng.range(0.3, 0.5),
+                    )
+                })
+            })
             .collect();
         for f in 0..frames {
             let t = trial.time(f);
             for (k, w) in waves.iter().enumerate() {
-                let drift: f64 = w.iter().map(|(fr, ph, a)| a * (TAU * fr * t + ph).sin()).sum();
+                let drift: f64 = w
+                    .iter()
+                    .map(|(fr, ph, a)| a * (TAU * fr * t + ph).sin())
+                    .sum();
                 xyz[f * 3 * markers + k] += r.soft_tissue_mm * drift;
             }
         }

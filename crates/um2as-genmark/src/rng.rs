@@ -19,7 +19,10 @@ impl Rng {
             z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
             z ^ (z >> 31)
         };
-        Self { s: [next(), next(), next(), next()], spare: None }
+        Self {
+            s: [next(), next(), next(), next()],
+            spare: None,
+        }
     }
 
     /// The next 64 random bits.
@@ -74,6 +77,9 @@ mod tests {
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
         // 5 standard errors: 5/sqrt(n) for the mean, about 5*sqrt(2/n) for the variance.
         assert!(mean.abs() < 5.0 / (n as f64).sqrt(), "mean {mean}");
-        assert!((var - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(), "variance {var}");
+        assert!(
+            (var - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(),
+            "variance {var}"
+        );
     }
 }

@@ -137,22 +137,38 @@ fn unit(segment: &str, prefix: &str, half: f64, three: bool) -> SegmentMarkers {
     if three {
         markers.push((format!("{prefix}{segment}_y"), v(0.0, Y_MARKER, 0.0)));
     }
-    SegmentMarkers { segment: format!("{prefix}{segment}"), markers }
+    SegmentMarkers {
+        segment: format!("{prefix}{segment}"),
+        markers,
+    }
 }
 
 fn jg(joint: &str, centre: Vector3<f64>, origin: Vector3<f64>) -> JointGeometry {
-    JointGeometry { joint: joint.to_owned(), centre_in_proximal: centre, distal_origin_from_centre: origin }
+    JointGeometry {
+        joint: joint.to_owned(),
+        centre_in_proximal: centre,
+        distal_origin_from_centre: origin,
+    }
 }
 
 /// The limb joints below the pelvis and shoulder, for one side (`side` = +1 right, −1 left).
-fn limbs(a: &Anthropometry, prefix: &str, side: f64, hip_centre: Vector3<f64>) -> Vec<JointGeometry> {
+fn limbs(
+    a: &Anthropometry,
+    prefix: &str,
+    side: f64,
+    hip_centre: Vector3<f64>,
+) -> Vec<JointGeometry> {
     let down = |l: f64| v(0.0, -l, 0.0);
     let zero = Vector3::zeros();
     vec![
         jg(&format!("{prefix}hip"), hip_centre, down(a.thigh)),
         jg(&format!("{prefix}knee"), zero, down(a.shank)),
         jg(&format!("{prefix}ankle"), zero, down(a.foot)),
-        jg(&format!("{prefix}shoulder"), v(0.0, a.upper_trunk, side * a.shoulder_half_width), down(a.upper_arm)),
+        jg(
+            &format!("{prefix}shoulder"),
+            v(0.0, a.upper_trunk, side * a.shoulder_half_width),
+            down(a.upper_arm),
+        ),
         jg(&format!("{prefix}elbow"), zero, down(a.forearm)),
         jg(&format!("{prefix}wrist"), zero, down(a.hand)),
     ]
@@ -173,12 +189,25 @@ fn limb_markers(prefix: &str) -> Vec<SegmentMarkers> {
 pub fn thesis(a: &Anthropometry) -> Skeleton {
     let mut joints = vec![
         jg("c7_t1", v(0.0, a.upper_trunk, 0.0), v(0.0, a.neck, 0.0)),
-        jg("lumbar_sacral", v(0.0, -a.lower_trunk, 0.0), v(0.0, -a.pelvis, a.hip_half_width)),
+        jg(
+            "lumbar_sacral",
+            v(0.0, -a.lower_trunk, 0.0),
+            v(0.0, -a.pelvis, a.hip_half_width),
+        ),
     ];
     joints.extend(limbs(a, "", 1.0, Vector3::zeros()));
-    let mut segments = vec![unit("head", "", TRUNK_HALF, true), unit("thorax", "", TRUNK_HALF, true), unit("pelvis", "", TRUNK_HALF, true)];
+    let mut segments = vec![
+        unit("head", "", TRUNK_HALF, true),
+        unit("thorax", "", TRUNK_HALF, true),
+        unit("pelvis", "", TRUNK_HALF, true),
+    ];
     segments.extend(limb_markers(""));
-    Skeleton { root: "thorax".into(), root_origin: v(0.0, a.thorax_height(), 0.0), joints, segments }
+    Skeleton {
+        root: "thorax".into(),
+        root_origin: v(0.0, a.thorax_height(), 0.0),
+        joints,
+        segments,
+    }
 }
 
 /// Geometry for [`um2as_core::model::builtin::whole_body`].
@@ -186,7 +215,11 @@ pub fn whole_body(a: &Anthropometry) -> Skeleton {
     let w = a.hip_half_width;
     let mut joints = vec![
         jg("c7_t1", v(0.0, a.upper_trunk, 0.0), v(0.0, a.neck, 0.0)),
-        jg("lumbar_sacral", v(0.0, -a.lower_trunk, 0.0), v(0.0, -a.pelvis, 0.0)),
+        jg(
+            "lumbar_sacral",
+            v(0.0, -a.lower_trunk, 0.0),
+            v(0.0, -a.pelvis, 0.0),
+        ),
     ];
     joints.extend(limbs(a, "right_", 1.0, v(0.0, 0.0, w)));
     joints.extend(limbs(a, "left_", -1.0, v(0.0, 0.0, -w)));
@@ -199,10 +232,19 @@ pub fn whole_body(a: &Anthropometry) -> Skeleton {
             ("pelvis_left_back".into(), v(-TRUNK_HALF, 0.0, -w)),
         ],
     };
-    let mut segments = vec![unit("head", "", TRUNK_HALF, true), unit("thorax", "", TRUNK_HALF, true), pelvis];
+    let mut segments = vec![
+        unit("head", "", TRUNK_HALF, true),
+        unit("thorax", "", TRUNK_HALF, true),
+        pelvis,
+    ];
     segments.extend(limb_markers("right_"));
     segments.extend(limb_markers("left_"));
-    Skeleton { root: "thorax".into(), root_origin: v(0.0, a.thorax_height(), 0.0), joints, segments }
+    Skeleton {
+        root: "thorax".into(),
+        root_origin: v(0.0, a.thorax_height(), 0.0),
+        joints,
+        segments,
+    }
 }
 
 /// Geometry for [`um2as_core::model::builtin::upper_limb`]: `m2` at the trunk origin, `m1`
@@ -218,12 +260,36 @@ pub fn upper_limb(a: &Anthropometry) -> Skeleton {
         jg("wrist", zero, down(a.hand)),
     ];
     let segments = vec![
-        SegmentMarkers { segment: "trunk".into(), markers: vec![("m1".into(), v(0.0, 200.0, 0.0)), ("m2".into(), zero), ("m3".into(), shoulder)] },
-        SegmentMarkers { segment: "upper_arm".into(), markers: vec![("m4".into(), zero)] },
-        SegmentMarkers { segment: "forearm".into(), markers: vec![("m5".into(), v(0.0, 0.0, -25.0)), ("m6".into(), v(0.0, 0.0, 25.0))] },
-        SegmentMarkers { segment: "hand".into(), markers: vec![("m7".into(), zero)] },
+        SegmentMarkers {
+            segment: "trunk".into(),
+            markers: vec![
+                ("m1".into(), v(0.0, 200.0, 0.0)),
+                ("m2".into(), zero),
+                ("m3".into(), shoulder),
+            ],
+        },
+        SegmentMarkers {
+            segment: "upper_arm".into(),
+            markers: vec![("m4".into(), zero)],
+        },
+        SegmentMarkers {
+            segment: "forearm".into(),
+            markers: vec![
+                ("m5".into(), v(0.0, 0.0, -25.0)),
+                ("m6".into(), v(0.0, 0.0, 25.0)),
+            ],
+        },
+        SegmentMarkers {
+            segment: "hand".into(),
+            markers: vec![("m7".into(), zero)],
+        },
     ];
-    Skeleton { root: "trunk".into(), root_origin: v(0.0, a.thorax_height(), 0.0), joints, segments }
+    Skeleton {
+        root: "trunk".into(),
+        root_origin: v(0.0, a.thorax_height(), 0.0),
+        joints,
+        segments,
+    }
 }
 
 /// The geometry for a built-in model by its name, if there is one.

@@ -64,5 +64,10 @@ pub fn motion(rate_hz: f64) -> Motion {
             }
         }
     }
-    Motion { joints: THESIS_JOINTS.iter().map(|j| j.0.to_owned()).collect(), rate_hz, angles, root_path: None }
+    Motion {
+        joints: THESIS_JOINTS.iter().map(|j| j.0.to_owned()).collect(),
+        rate_hz,
+        angles,
+        root_path: None,
+    }
 }

@@ -93,12 +93,12 @@ impl Anatomical {
         }
     }
 
-    /// Names of the screen's right and up directions.
-    pub const fn axes(self) -> (&'static str, &'static str) {
+    /// Where the panel is seen from.
+    pub const fn seen_from(self) -> &'static str {
         match self {
-            Self::Frontal => ("left", "up"),
-            Self::Sagittal => ("anterior", "up"),
-            Self::Horizontal => ("right", "anterior"),
+            Self::Frontal => "from the front",
+            Self::Sagittal => "from the right",
+            Self::Horizontal => "from above, anterior up",
         }
     }
 

@@ -97,7 +97,7 @@ fn table_ui(ui: &mut egui::Ui, model: &BodyModel, view: &JointsView<'_>, out: &m
                 ui.label("");
             } else {
                 let text = format!("missing {}", missing.join(", "));
-                ui.colored_label(ui.visuals().warn_fg_color, "⚠ markers missing").on_hover_text(text);
+                ui.colored_label(ui.visuals().warn_fg_color, "markers missing").on_hover_text(text);
             }
             ui.end_row();
         }

@@ -29,7 +29,9 @@ pub struct MenuView<'a> {
 
 /// Draws the menu bar; view options are edited in place (they change no data).
 pub fn menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, options: &mut ViewSettings, out: &mut Vec<Command>) {
-    egui::MenuBar::new().ui(ui, |ui| {
+    // Menus stay open while their checkboxes are ticked; action items close them.
+    let config = egui::containers::menu::MenuConfig::new().close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+    egui::MenuBar::new().config(config).ui(ui, |ui| {
         ui.menu_button("File", |ui| file_menu_ui(ui, view, out));
         ui.menu_button("Joints", |ui| joints_menu_ui(ui, view, out));
         ui.menu_button("Calculate", |ui| calculate_menu_ui(ui, view, out));
@@ -38,8 +40,13 @@ pub fn menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, options: &mut ViewSetting
     });
 }
 
+/// A menu item that closes the menu when clicked.
 fn item(ui: &mut egui::Ui, enabled: bool, text: &str) -> bool {
-    ui.add_enabled(enabled, egui::Button::new(text)).clicked()
+    let clicked = ui.add_enabled(enabled, egui::Button::new(text)).clicked();
+    if clicked {
+        ui.close();
+    }
+    clicked
 }
 
 fn file_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) {
@@ -52,12 +59,12 @@ fn file_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) 
     ui.add_enabled_ui(!view.recent.is_empty(), |ui| {
         ui.menu_button("Recent files", |ui| {
             for path in view.recent.iter() {
-                if ui.button(path.display().to_string()).clicked() {
+                if item(ui, true, &path.display().to_string()) {
                     out.push(Command::Open(path.to_owned()));
                 }
             }
             ui.separator();
-            if ui.button("Clear recent files").clicked() {
+            if item(ui, true, "Clear recent files") {
                 out.push(Command::ClearRecent);
             }
         });
@@ -91,6 +98,7 @@ fn joints_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>
             for name in builtin::NAMES {
                 if ui.radio(view.model == Some(name), name).clicked() && view.model != Some(name) {
                     out.push(Command::SetModel(name.to_owned()));
+                    ui.close();
                 }
             }
         });
@@ -140,7 +148,7 @@ fn plot_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) 
         out.push(Command::PlotFlags(flags));
     }
     ui.separator();
-    if ui.button("Clear plot").clicked() {
+    if item(ui, true, "Clear plot") {
         out.push(Command::ClearPlot);
     }
 }
@@ -151,7 +159,7 @@ fn view_menu_ui(ui: &mut egui::Ui, options: &mut ViewSettings) {
     ui.checkbox(&mut options.follow, "Follow subject");
     ui.checkbox(&mut options.panels, "Anatomical panels");
     ui.separator();
-    if ui.button("Reset camera").clicked() {
+    if item(ui, true, "Reset camera") {
         options.camera = Default::default();
     }
 }

@@ -24,20 +24,20 @@ pub struct TransportView {
 pub fn playback_ui(ui: &mut egui::Ui, view: &TransportView, out: &mut Vec<Command>) {
     ui.add_enabled_ui(view.frames > 1, |ui| {
         ui.horizontal(|ui| {
-            if ui.button("⏮").accessible_name("First frame").on_hover_text("First frame").clicked() {
+            if ui.button("|<").accessible_name("First frame").on_hover_text("First frame").clicked() {
                 out.push(Command::Pause);
                 out.push(Command::Seek(0));
             }
-            let back = ui.button("◀").accessible_name("Step back").on_hover_text("Step back (←)");
+            let back = ui.button("<").accessible_name("Step back").on_hover_text("Step back (left arrow)");
             if back.clicked() {
                 out.push(Command::Step(-1));
             }
-            let (text, name) = if view.playing { ("⏸ Pause", "Pause") } else { ("▶ Play", "Play") };
+            let (text, name) = if view.playing { ("Pause", "Pause") } else { ("Play", "Play") };
             let play = ui.add(egui::Button::new(text).min_size(egui::vec2(72.0, 0.0)));
             if play.accessible_name(name).on_hover_text("Play or pause (space)").clicked() {
                 out.push(Command::TogglePlay);
             }
-            let fwd = ui.button("▶").accessible_name("Step forward").on_hover_text("Step forward (→)");
+            let fwd = ui.button(">").accessible_name("Step forward").on_hover_text("Step forward (right arrow)");
             if fwd.clicked() {
                 out.push(Command::Step(1));
             }

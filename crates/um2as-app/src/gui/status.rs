@@ -53,7 +53,11 @@ pub fn needs_text(missing: &[Missing]) -> Option<String> {
     if missing.is_empty() {
         return None;
     }
-    let parts: Vec<String> = missing.iter().map(ToString::to_string).collect();
+    const SHOWN: usize = 2;
+    let mut parts: Vec<String> = missing.iter().take(SHOWN).map(ToString::to_string).collect();
+    if missing.len() > SHOWN {
+        parts.push(format!("and {} more (see Joints)", missing.len() - SHOWN));
+    }
     Some(format!("Calculate needs: {}", parts.join("; ")))
 }
 

@@ -90,13 +90,12 @@ fn anatomical_ui(ui: &mut Ui, rect: Rect, plane: Anatomical, scene: &Scene, fram
         painter.hline(rect.x_range(), a.y, stroke);
     }
     paint_scene(&painter, &proj, scene, framing.size, options);
-    let (right, up) = plane.axes();
     let font = egui::FontId::proportional(12.0);
     let title = plane.name();
     painter.text(rect.left_top() + vec2(6.0, 4.0), egui::Align2::LEFT_TOP, title, font.clone(), Color32::from_gray(200));
-    let axes = format!("→ {right}   ↑ {up}");
     let small = egui::FontId::proportional(11.0);
-    painter.text(rect.right_top() + vec2(-6.0, 4.0), egui::Align2::RIGHT_TOP, axes, small, Color32::from_gray(130));
+    let from = plane.seen_from();
+    painter.text(rect.right_top() + vec2(-6.0, 4.0), egui::Align2::RIGHT_TOP, from, small, Color32::from_gray(130));
 }
 
 fn paint_scene(painter: &egui::Painter, proj: &Projection, scene: &Scene, size: f32, options: &ViewSettings) {

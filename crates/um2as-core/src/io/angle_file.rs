@@ -1,12 +1,12 @@
 //! The thesis's angle file (Fig. 3.9): per joint, columns Phi, Theta, Psi in degrees.
 //!
 //! ```text
-//! C7 Angles			LumSac Angles			Hip Angles …
-//! Phi	Theta	Psi	Phi	Theta	Psi	Phi …
-//! -4.999	-7.000	2.995	2.997	1.000	-5.002	1.011 …
+//! C7 Angles            LumSac Angles            Hip Angles …
+//! Phi    Theta    Psi    Phi    Theta    Psi    Phi …
+//! -4.999    -7.000    2.995    2.997    1.000    -5.002    1.011 …
 //! ```
 //!
-//! Tab-separated. Line 1 names each joint once, over its three columns (`<title> Angles`, then
+//! Tab-separated (shown above with spaces). Line 1 names each joint once, over its three columns (`<title> Angles`, then
 //! two empty fields); line 2 names the rotations. Each further line is one frame. Angles are
 //! written with three decimals as the thesis did ([`Precision::Thesis`]) or as the shortest
 //! text that reads back to the same `f64` ([`Precision::Full`]). A rotation that was not
@@ -38,7 +38,11 @@ pub struct AngleFile {
 impl AngleFile {
     /// Number of frames.
     pub fn frames(&self) -> usize {
-        if self.joints.is_empty() { 0 } else { self.degrees.len() / (3 * self.joints.len()) }
+        if self.joints.is_empty() {
+            0
+        } else {
+            self.degrees.len() / (3 * self.joints.len())
+        }
     }
 
     /// `[φ, θ, ψ]` in degrees of one joint in one frame.
@@ -68,11 +72,20 @@ pub fn write(table: &AngleTable, precision: Precision, mut out: impl Write) -> s
     let titles: Vec<String> = table
         .columns
         .iter()
-        .map(|c| format!("{} Angles", if c.short.is_empty() { &c.id } else { &c.short }))
+        .map(|c| {
+            format!(
+                "{} Angles",
+                if c.short.is_empty() { &c.id } else { &c.short }
+            )
+        })
         .collect();
     buf.extend_from_slice(titles.join("\t\t\t").as_bytes());
     buf.extend_from_slice(b"\t\t\n");
-    let rot: Vec<&str> = table.columns.iter().flat_map(|_| ["Phi", "Theta", "Psi"]).collect();
+    let rot: Vec<&str> = table
+        .columns
+        .iter()
+        .flat_map(|_| ["Phi", "Theta", "Psi"])
+        .collect();
     buf.extend_from_slice(rot.join("\t").as_bytes());
     buf.push(b'\n');
     for a in table.raw_angles().chunks(3 * table.columns.len().max(1)) {
@@ -112,7 +125,14 @@ pub fn read(mut reader: impl Read) -> Result<AngleFile, AngleFileError> {
 /// [`TextError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8]) -> Result<AngleFile, TextError> {
     let mut it = lines(bytes);
-    let end = |what: &str| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: what.into() });
+    let end = |what: &str| {
+        TextError::at(
+            1,
+            TextErrorKind::UnexpectedEnd {
+                expected: what.into(),
+            },
+        )
+    };
     let (n, l1) = it.next().ok_or_else(|| end("the joint titles"))?;
     let l1 = std::str::from_utf8(l1).map_err(|_| TextError::at(n, TextErrorKind::NotUtf8))?;
     let joints: Vec<String> = l1
@@ -122,13 +142,28 @@ pub fn parse(bytes: &[u8]) -> Result<AngleFile, TextError> {
         .map(|s| s.strip_suffix(" Angles").unwrap_or(s).to_owned())
         .collect();
     if joints.is_empty() {
-        return Err(TextError::at(n, TextErrorKind::Header { expected: "'<joint> Angles' titles".into(), found: shorten(l1) }));
+        return Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: "'<joint> Angles' titles".into(),
+                found: shorten(l1),
+            },
+        ));
     }
     let (n, l2) = it.next().ok_or_else(|| end("the Phi/Theta/Psi line"))?;
     let l2 = String::from_utf8_lossy(l2);
-    let want: Vec<&str> = joints.iter().flat_map(|_| ["Phi", "Theta", "Psi"]).collect();
+    let want: Vec<&str> = joints
+        .iter()
+        .flat_map(|_| ["Phi", "Theta", "Psi"])
+        .collect();
     if l2.split('\t').map(str::trim).collect::<Vec<_>>() != want {
-        return Err(TextError::at(n, TextErrorKind::Header { expected: format!("{} × 'Phi Theta Psi'", joints.len()), found: shorten(&l2) }));
+        return Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: format!("{} × 'Phi Theta Psi'", joints.len()),
+                found: shorten(&l2),
+            },
+        ));
     }
     let fields = 3 * joints.len();
     let mut degrees = Vec::new();
@@ -138,11 +173,23 @@ pub fn parse(bytes: &[u8]) -> Result<AngleFile, TextError> {
         }
         let row: Vec<&[u8]> = l.split(|b| *b == b'\t').collect();
         if row.len() != fields {
-            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: row.len() }));
+            return Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: row.len(),
+                },
+            ));
         }
         for (k, f) in row.iter().enumerate() {
             degrees.push(parse_number(f).ok_or_else(|| {
-                TextError::at_field(n, k + 1, TextErrorKind::NotANumber { found: shorten(&String::from_utf8_lossy(f)) })
+                TextError::at_field(
+                    n,
+                    k + 1,
+                    TextErrorKind::NotANumber {
+                        found: shorten(&String::from_utf8_lossy(f)),
+                    },
+                )
             })?);
         }
     }

@@ -21,24 +21,59 @@ fn split(l: &[u8]) -> Vec<&[u8]> {
 
 fn number(f: &[u8], line: usize, field: usize) -> Result<f64, TextError> {
     parse_number(f).ok_or_else(|| {
-        TextError::at_field(line, field, TextErrorKind::NotANumber { found: shorten(&String::from_utf8_lossy(f)) })
+        TextError::at_field(
+            line,
+            field,
+            TextErrorKind::NotANumber {
+                found: shorten(&String::from_utf8_lossy(f)),
+            },
+        )
     })
 }
 
 fn expect_header(bytes: &[u8], want: &str) -> Result<(), TextError> {
-    let (n, h) = lines(bytes).next().ok_or_else(|| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: format!("header '{want}'") }))?;
+    let (n, h) = lines(bytes).next().ok_or_else(|| {
+        TextError::at(
+            1,
+            TextErrorKind::UnexpectedEnd {
+                expected: format!("header '{want}'"),
+            },
+        )
+    })?;
     let h = String::from_utf8_lossy(h);
     if h.trim() != want {
-        return Err(TextError::at(n, TextErrorKind::Header { expected: format!("'{want}'"), found: shorten(&h) }));
+        return Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: format!("'{want}'"),
+                found: shorten(&h),
+            },
+        ));
     }
     Ok(())
 }
 
-fn rows(bytes: &[u8], fields: usize) -> impl Iterator<Item = Result<(usize, Vec<&[u8]>), TextError>> {
-    lines(bytes).skip(1).filter(|(_, l)| !trim(l).is_empty()).map(move |(n, l)| {
-        let r = split(l);
-        if r.len() == fields { Ok((n, r)) } else { Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: r.len() })) }
-    })
+fn rows(
+    bytes: &[u8],
+    fields: usize,
+) -> impl Iterator<Item = Result<(usize, Vec<&[u8]>), TextError>> {
+    lines(bytes)
+        .skip(1)
+        .filter(|(_, l)| !trim(l).is_empty())
+        .map(move |(n, l)| {
+            let r = split(l);
+            if r.len() == fields {
+                Ok((n, r))
+            } else {
+                Err(TextError::at(
+                    n,
+                    TextErrorKind::FieldCount {
+                        expected: fields,
+                        found: r.len(),
+                    },
+                ))
+            }
+        })
 }
 
 /// Parses a camera file.
@@ -57,15 +92,33 @@ pub fn parse_camera(bytes: &[u8]) -> Result<Camera, TextError> {
             .strip_prefix('L')
             .and_then(|d| d.parse::<usize>().ok())
             .filter(|k| (1..=11).contains(k) && l[k - 1].is_nan())
-            .ok_or_else(|| TextError::at_field(n, 1, TextErrorKind::Header { expected: "a parameter L1 … L11, each once".into(), found: shorten(&name) }))?;
+            .ok_or_else(|| {
+                TextError::at_field(
+                    n,
+                    1,
+                    TextErrorKind::Header {
+                        expected: "a parameter L1 … L11, each once".into(),
+                        found: shorten(&name),
+                    },
+                )
+            })?;
         let v = number(r[1], n, 2)?;
         if v.is_nan() {
-            return Err(TextError::at_field(n, 2, TextErrorKind::Invalid("a camera parameter cannot be empty".into())));
+            return Err(TextError::at_field(
+                n,
+                2,
+                TextErrorKind::Invalid("a camera parameter cannot be empty".into()),
+            ));
         }
         l[k - 1] = v;
     }
     if let Some(k) = l.iter().position(|v| v.is_nan()) {
-        return Err(TextError::at(last + 1, TextErrorKind::UnexpectedEnd { expected: format!("parameter L{}", k + 1) }));
+        return Err(TextError::at(
+            last + 1,
+            TextErrorKind::UnexpectedEnd {
+                expected: format!("parameter L{}", k + 1),
+            },
+        ));
     }
     Ok(Camera { l })
 }
@@ -97,7 +150,13 @@ pub fn parse_points3d(bytes: &[u8]) -> Result<Vec<(String, [f64; 3])>, TextError
             for k in 0..3 {
                 p[k] = number(r[k + 1], n, k + 2)?;
                 if p[k].is_nan() {
-                    return Err(TextError::at_field(n, k + 2, TextErrorKind::Invalid("a control point needs all three coordinates".into())));
+                    return Err(TextError::at_field(
+                        n,
+                        k + 2,
+                        TextErrorKind::Invalid(
+                            "a control point needs all three coordinates".into(),
+                        ),
+                    ));
                 }
             }
             Ok((String::from_utf8_lossy(r[0]).into_owned(), p))
@@ -114,7 +173,10 @@ pub fn parse_points2d(bytes: &[u8]) -> Result<Vec<(String, [f64; 2])>, TextError
     rows(bytes, 3)
         .map(|r| {
             let (n, r) = r?;
-            Ok((String::from_utf8_lossy(r[0]).into_owned(), [number(r[1], n, 2)?, number(r[2], n, 3)?]))
+            Ok((
+                String::from_utf8_lossy(r[0]).into_owned(),
+                [number(r[1], n, 2)?, number(r[2], n, 3)?],
+            ))
         })
         .collect()
 }
@@ -160,10 +222,25 @@ pub fn write_points2d(points: &[(String, [f64; 2])], mut out: impl Write) -> std
 /// # Errors
 /// [`TextError`] for a wrong header, field count or number.
 pub fn parse_views(bytes: &[u8]) -> Result<Views, TextError> {
-    let (n, h) = lines(bytes).next().ok_or_else(|| TextError::at(1, TextErrorKind::UnexpectedEnd { expected: "the views header".into() }))?;
+    let (n, h) = lines(bytes).next().ok_or_else(|| {
+        TextError::at(
+            1,
+            TextErrorKind::UnexpectedEnd {
+                expected: "the views header".into(),
+            },
+        )
+    })?;
     let cols = split(h);
-    let bad = || TextError::at(n, TextErrorKind::Header { expected: "'frame,time,<label>_u,<label>_v,…'".into(), found: shorten(&String::from_utf8_lossy(h)) });
-    if cols.len() < 4 || cols[0] != b"frame" || cols[1] != b"time" || cols.len() % 2 != 0 {
+    let bad = || {
+        TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: "'frame,time,<label>_u,<label>_v,…'".into(),
+                found: shorten(&String::from_utf8_lossy(h)),
+            },
+        )
+    };
+    if cols.len() < 4 || cols[0] != b"frame" || cols[1] != b"time" || !cols.len().is_multiple_of(2) {
         return Err(bad());
     }
     let mut labels = Vec::new();
@@ -184,8 +261,16 @@ pub fn parse_views(bytes: &[u8]) -> Result<Views, TextError> {
             uv.push(number(f, n, k + 1)?);
         }
     }
-    let rate_hz = if times.len() >= 2 && times[1] > times[0] { 1.0 / (times[1] - times[0]) } else { 1.0 };
-    Ok(Views { labels, rate_hz, uv })
+    let rate_hz = if times.len() >= 2 && times[1] > times[0] {
+        1.0 / (times[1] - times[0])
+    } else {
+        1.0
+    };
+    Ok(Views {
+        labels,
+        rate_hz,
+        uv,
+    })
 }
 
 /// Writes one camera's 2-D views (NaN as empty fields).

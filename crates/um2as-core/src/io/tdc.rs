@@ -1,17 +1,17 @@
 //! The TDC file ("three-dimensional coordinate file", thesis §3.4): marker positions per frame.
 //!
 //! The thesis never prints its layout; um2as defines it as tab-separated text that a person
-//! and a spreadsheet can read, with every number written as the shortest decimal that reads
+//! and a spreadsheet can read (shown here with spaces for tabs), with every number written as the shortest decimal that reads
 //! back to the same `f64`:
 //!
 //! ```text
-//! UM2AS-TDC	1
-//! rate_hz	50
-//! unit	mm
-//! first_frame	1
-//! frame	time	head_front.x	head_front.y	head_front.z	head_back.x	…
-//! 1	0	12.5	1040	-3.25	…
-//! 2	0.02	NaN	NaN	NaN	…
+//! UM2AS-TDC    1
+//! rate_hz    50
+//! unit    mm
+//! first_frame    1
+//! frame    time    head_front.x    head_front.y    head_front.z    head_back.x    …
+//! 1    0    12.5    1040    -3.25    …
+//! 2    0.02    NaN    NaN    NaN    …
 //! ```
 //!
 //! * Line 1 is the magic `UM2AS-TDC` and the format version `1`.
@@ -64,12 +64,25 @@ fn header_value<'a>(
     key: &str,
 ) -> Result<(usize, &'a str), TextError> {
     let expected = || format!("'{key}<TAB>value'");
-    let (n, l) = it.next().ok_or_else(|| TextError::at(0, TextErrorKind::UnexpectedEnd { expected: expected() }))?;
+    let (n, l) = it.next().ok_or_else(|| {
+        TextError::at(
+            0,
+            TextErrorKind::UnexpectedEnd {
+                expected: expected(),
+            },
+        )
+    })?;
     let l = text(l, n)?;
     let mut parts = l.split('\t');
     match (parts.next(), parts.next()) {
         (Some(k), Some(v)) if k.trim() == key => Ok((n, v.trim())),
-        _ => Err(TextError::at(n, TextErrorKind::Header { expected: expected(), found: shorten(l) })),
+        _ => Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: expected(),
+                found: shorten(l),
+            },
+        )),
     }
 }
 
@@ -90,24 +103,67 @@ fn header_value<'a>(
 pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
     let mut it = lines(bytes);
     let (n, first) = it.next().ok_or_else(|| {
-        TextError::at(1, TextErrorKind::UnexpectedEnd { expected: format!("'{MAGIC}<TAB>1'") })
+        TextError::at(
+            1,
+            TextErrorKind::UnexpectedEnd {
+                expected: format!("'{MAGIC}<TAB>1'"),
+            },
+        )
     })?;
     let first = text(first, n)?;
     if first.split('\t').map(str::trim).collect::<Vec<_>>() != [MAGIC, "1"] {
-        return Err(TextError::at(n, TextErrorKind::Header { expected: format!("'{MAGIC}<TAB>1'"), found: shorten(first) }).into());
+        return Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected: format!("'{MAGIC}<TAB>1'"),
+                found: shorten(first),
+            },
+        )
+        .into());
     }
     let (n, rate) = header_value(&mut it, "rate_hz")?;
     let rate_hz = parse_number(rate.as_bytes())
         .filter(|r| *r > 0.0)
-        .ok_or_else(|| TextError::at_field(n, 2, TextErrorKind::Invalid(format!("rate_hz must be a positive number, found '{}'", shorten(rate)))))?;
+        .ok_or_else(|| {
+            TextError::at_field(
+                n,
+                2,
+                TextErrorKind::Invalid(format!(
+                    "rate_hz must be a positive number, found '{}'",
+                    shorten(rate)
+                )),
+            )
+        })?;
     let (n, unit) = header_value(&mut it, "unit")?;
-    let unit = LengthUnit::parse(unit)
-        .ok_or_else(|| TextError::at_field(n, 2, TextErrorKind::Invalid(format!("unit must be 'mm' or 'm', found '{}'", shorten(unit)))))?;
+    let unit = LengthUnit::parse(unit).ok_or_else(|| {
+        TextError::at_field(
+            n,
+            2,
+            TextErrorKind::Invalid(format!(
+                "unit must be 'mm' or 'm', found '{}'",
+                shorten(unit)
+            )),
+        )
+    })?;
     let (n, ff) = header_value(&mut it, "first_frame")?;
-    let first_frame: u32 = ff
-        .parse()
-        .map_err(|_| TextError::at_field(n, 2, TextErrorKind::Invalid(format!("first_frame must be a whole number, found '{}'", shorten(ff)))))?;
-    let (n, head) = it.next().ok_or_else(|| TextError::at(5, TextErrorKind::UnexpectedEnd { expected: "the column header".into() }))?;
+    let first_frame: u32 = ff.parse().map_err(|_| {
+        TextError::at_field(
+            n,
+            2,
+            TextErrorKind::Invalid(format!(
+                "first_frame must be a whole number, found '{}'",
+                shorten(ff)
+            )),
+        )
+    })?;
+    let (n, head) = it.next().ok_or_else(|| {
+        TextError::at(
+            5,
+            TextErrorKind::UnexpectedEnd {
+                expected: "the column header".into(),
+            },
+        )
+    })?;
     let labels = header_labels(text(head, n)?, n)?;
     let fields = 2 + 3 * labels.len();
     let mut positions = Vec::with_capacity(bytes.len() / 8);
@@ -122,14 +178,27 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
                 continue;
             }
             let v = parse_number(f).ok_or_else(|| {
-                TextError::at_field(n, k + 1, TextErrorKind::NotANumber { found: shorten(&String::from_utf8_lossy(f)) })
+                TextError::at_field(
+                    n,
+                    k + 1,
+                    TextErrorKind::NotANumber {
+                        found: shorten(&String::from_utf8_lossy(f)),
+                    },
+                )
             })?;
             if k >= 2 {
                 positions.push(v);
             }
         }
         if count != fields {
-            return Err(TextError::at(n, TextErrorKind::FieldCount { expected: fields, found: count }).into());
+            return Err(TextError::at(
+                n,
+                TextErrorKind::FieldCount {
+                    expected: fields,
+                    found: count,
+                },
+            )
+            .into());
         }
     }
     Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(first_frame))
@@ -137,20 +206,29 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
 
 fn header_labels(head: &str, n: usize) -> Result<Vec<String>, TextError> {
     let cols: Vec<&str> = head.split('\t').map(str::trim).collect();
-    if cols.len() < 5 || cols[0] != "frame" || cols[1] != "time" || (cols.len() - 2) % 3 != 0 {
-        return Err(TextError::at(n, TextErrorKind::Header {
-            expected: "'frame<TAB>time' then '<label>.x<TAB><label>.y<TAB><label>.z' per marker".into(),
-            found: shorten(head),
-        }));
+    if cols.len() < 5 || cols[0] != "frame" || cols[1] != "time" || !(cols.len() - 2).is_multiple_of(3) {
+        return Err(TextError::at(
+            n,
+            TextErrorKind::Header {
+                expected:
+                    "'frame<TAB>time' then '<label>.x<TAB><label>.y<TAB><label>.z' per marker"
+                        .into(),
+                found: shorten(head),
+            },
+        ));
     }
     let mut labels = Vec::new();
     for (k, c) in cols[2..].chunks(3).enumerate() {
         let label = c[0].strip_suffix(".x").unwrap_or("");
         if label.is_empty() || c[1] != format!("{label}.y") || c[2] != format!("{label}.z") {
-            return Err(TextError::at_field(n, 3 + 3 * k, TextErrorKind::Header {
-                expected: "'<label>.x<TAB><label>.y<TAB><label>.z'".into(),
-                found: shorten(&c.join("\t")),
-            }));
+            return Err(TextError::at_field(
+                n,
+                3 + 3 * k,
+                TextErrorKind::Header {
+                    expected: "'<label>.x<TAB><label>.y<TAB><label>.z'".into(),
+                    found: shorten(&c.join("\t")),
+                },
+            ));
         }
         labels.push(label.to_owned());
     }
@@ -165,7 +243,14 @@ pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
     let mut buf = Vec::with_capacity(1 << 16);
     buf.extend_from_slice(format!("{MAGIC}\t1\nrate_hz\t").as_bytes());
     push_number(&mut buf, trial.rate_hz());
-    buf.extend_from_slice(format!("\nunit\t{}\nfirst_frame\t{}\nframe\ttime", trial.unit().symbol(), trial.first_frame()).as_bytes());
+    buf.extend_from_slice(
+        format!(
+            "\nunit\t{}\nfirst_frame\t{}\nframe\ttime",
+            trial.unit().symbol(),
+            trial.first_frame()
+        )
+        .as_bytes(),
+    );
     for l in trial.labels() {
         buf.extend_from_slice(format!("\t{l}.x\t{l}.y\t{l}.z").as_bytes());
     }

@@ -55,12 +55,20 @@ pub enum TextErrorKind {
 impl TextError {
     /// An error at a line, without a field.
     pub fn at(line: usize, kind: TextErrorKind) -> Self {
-        Self { line, field: None, kind }
+        Self {
+            line,
+            field: None,
+            kind,
+        }
     }
 
     /// An error at a line and field.
     pub fn at_field(line: usize, field: usize, kind: TextErrorKind) -> Self {
-        Self { line, field: Some(field), kind }
+        Self {
+            line,
+            field: Some(field),
+            kind,
+        }
     }
 }
 
@@ -91,10 +99,18 @@ pub fn parse_number(field: &[u8]) -> Option<f64> {
 /// Trims ASCII white space (and a carriage return) from both ends.
 pub fn trim(mut s: &[u8]) -> &[u8] {
     while let [first, rest @ ..] = s {
-        if first.is_ascii_whitespace() { s = rest } else { break }
+        if first.is_ascii_whitespace() {
+            s = rest
+        } else {
+            break;
+        }
     }
     while let [rest @ .., last] = s {
-        if last.is_ascii_whitespace() { s = rest } else { break }
+        if last.is_ascii_whitespace() {
+            s = rest
+        } else {
+            break;
+        }
     }
     s
 }
@@ -106,7 +122,7 @@ pub fn push_number(out: &mut Vec<u8>, v: f64) {
         out.extend_from_slice(b"NaN");
     } else if v.is_infinite() {
         out.extend_from_slice(if v > 0.0 { b"inf" } else { b"-inf" });
-    } else if v == v.trunc() && v.abs() < 1e15 {
+    } else if v.abs() < 1e15 && (v as i64) as f64 == v {
         if v.is_sign_negative() {
             out.push(b'-');
         }
@@ -136,7 +152,10 @@ pub fn push_uint(out: &mut Vec<u8>, mut n: u64) {
 /// Splits a byte buffer into lines (without `\n` or `\r\n`), numbered from 1.
 pub fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
     let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
-    let mut it = (!bytes.is_empty()).then(|| body.split(|b| *b == b'\n')).into_iter().flatten();
+    let mut it = (!bytes.is_empty())
+        .then(|| body.split(|b| *b == b'\n'))
+        .into_iter()
+        .flatten();
     let mut n = 0;
     std::iter::from_fn(move || {
         let l = it.next()?;
@@ -248,7 +267,9 @@ impl<'a> Fields<'a> {
         let v = if i == s.len() || s[i] == sep {
             f64::NAN
         } else {
-            match fast_float2::parse_partial::<f64, _>(&s[i..]) {
+            match short_decimal(&s[i..])
+                .map_or_else(|| fast_float2::parse_partial::<f64, _>(&s[i..]), Ok)
+            {
                 // `NaN` (3 bytes) is missing; `+nan`, `-nan` and infinities are refused, as in
                 // `parse_number`.
                 Ok((v, n)) if v.is_finite() || (v.is_nan() && n == 3) => {
@@ -293,6 +314,49 @@ impl<'a> Fields<'a> {
         let found = shorten(&String::from_utf8_lossy(trim(&s[..end])));
         TextError::at_field(self.line, self.field, TextErrorKind::NotANumber { found })
     }
+}
+
+/// Exact powers of ten, up to the largest that an `f64` holds exactly and that
+/// [`short_decimal`] needs.
+const POW10: [f64; 16] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+];
+
+/// The fast path of [`Fields::next_number`]: a number `[-]digits[.digits]` of at most 15
+/// digits, without exponent, and the bytes it took; `None` for anything else, which
+/// `fast_float2` then parses. Exact (Clinger 1990): the digits as an integer and the power of
+/// ten are both exact `f64`s (below 2^53 and 10^22), so their one correctly rounded quotient
+/// is the correctly rounded value of the decimal.
+#[inline]
+fn short_decimal(s: &[u8]) -> Option<(f64, usize)> {
+    let neg = s.first() == Some(&b'-');
+    let mut i = usize::from(neg);
+    let (mut m, mut digits, mut frac) = (0u64, 0usize, 0usize);
+    while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|d| *d < 10) {
+        m = m * 10 + u64::from(d);
+        digits += 1;
+        i += 1;
+        if digits > 15 {
+            return None;
+        }
+    }
+    if s.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|d| *d < 10) {
+            m = m * 10 + u64::from(d);
+            digits += 1;
+            frac += 1;
+            i += 1;
+            if digits > 15 {
+                return None;
+            }
+        }
+    }
+    if digits == 0 || matches!(s.get(i), Some(b'e' | b'E')) {
+        return None;
+    }
+    let v = m as f64 / POW10[frac];
+    Some((if neg { -v } else { v }, i))
 }
 
 /// Why [`rate_from_times`] found no constant sample rate.
@@ -518,7 +582,17 @@ mod tests {
 
     #[test]
     fn numbers_round_trip_through_text() {
-        for v in [0.0, -0.0, 1.0, -2.5, 0.1, 1.0 / 3.0, 1e-300, 123456789.123456789, 1e20] {
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            0.1,
+            1.0 / 3.0,
+            1e-300,
+            123456789.123456789,
+            1e20,
+        ] {
             let mut out = Vec::new();
             push_number(&mut out, v);
             let back = parse_number(&out).unwrap();
@@ -659,5 +733,43 @@ mod tests {
             x *= 1.000_123_4;
         }
         assert!(exact_degrees(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn the_short_decimal_fast_path_agrees_with_fast_float() {
+        let mut cases: Vec<String> = [
+            "0",
+            "-0",
+            "1.",
+            ".5",
+            "-.5",
+            "007",
+            "123456789012345",
+            "1234567890123456",
+            "0.000000000000001",
+            "99999999.9999999",
+            "1e5",
+            "-",
+            ".",
+            "-1.5x",
+        ]
+        .map(String::from)
+        .to_vec();
+        let mut x = 1e-9_f64;
+        while x < 1e12 {
+            for d in 0..12 {
+                cases.push(format!("{:.*}", d, x));
+                cases.push(format!("{:.*}", d, -x * 1.37));
+            }
+            x *= 1.618;
+        }
+        for c in &cases {
+            let fast = short_decimal(c.as_bytes());
+            let full = fast_float2::parse_partial::<f64, _>(c.as_bytes()).ok();
+            if let Some((v, n)) = fast {
+                let (w, m) = full.unwrap();
+                assert_eq!((v.to_bits(), n), (w.to_bits(), m), "{c}");
+            }
+        }
     }
 }

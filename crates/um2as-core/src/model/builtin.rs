@@ -31,13 +31,28 @@ pub fn by_name(name: &str) -> Option<BodyModel> {
 }
 
 /// Segment ids of the one-side model, in digitising order.
-pub const THESIS_SEGMENTS: [&str; 9] =
-    ["head", "thorax", "pelvis", "thigh", "calf", "foot", "upper_arm", "forearm", "hand"];
+pub const THESIS_SEGMENTS: [&str; 9] = [
+    "head",
+    "thorax",
+    "pelvis",
+    "thigh",
+    "calf",
+    "foot",
+    "upper_arm",
+    "forearm",
+    "hand",
+];
 
 /// Joints of the one-side model: id, display name, Fig. 3.9 title, proximal, distal.
 pub const THESIS_JOINTS: [(&str, &str, &str, &str, &str); 8] = [
     ("c7_t1", "C7-T1", "C7", "thorax", "head"),
-    ("lumbar_sacral", "Lumbar-sacral", "LumSac", "thorax", "pelvis"),
+    (
+        "lumbar_sacral",
+        "Lumbar-sacral",
+        "LumSac",
+        "thorax",
+        "pelvis",
+    ),
     ("hip", "Hip", "Hip", "pelvis", "thigh"),
     ("knee", "Knee", "Knee", "thigh", "calf"),
     ("ankle", "Ankle", "Ankle", "calf", "foot"),
@@ -64,7 +79,10 @@ const MOTIONS: [&str; 3] = ["flexion", "adduction", "internal rotation"];
 
 /// Marker labels of a unit: `<prefix><segment>_front`, `_back` and (3-marker units) `_y`.
 pub fn unit_labels(prefix: &str, segment: &str, three: bool) -> Vec<String> {
-    let mut v = vec![format!("{prefix}{segment}_front"), format!("{prefix}{segment}_back")];
+    let mut v = vec![
+        format!("{prefix}{segment}_front"),
+        format!("{prefix}{segment}_back"),
+    ];
     if three {
         v.push(format!("{prefix}{segment}_y"));
     }
@@ -76,7 +94,9 @@ pub fn unit_labels(prefix: &str, segment: &str, three: bool) -> Vec<String> {
 fn unit_segment(prefix: &str, id: &str, proximal_unit: Option<&str>) -> Segment {
     let label = |seg: &str, m: &str| format!("{prefix}{seg}_{m}");
     let frame = match proximal_unit {
-        None => FrameDefinition::three_marker(&label(id, "front"), &label(id, "back"), &label(id, "y")),
+        None => {
+            FrameDefinition::three_marker(&label(id, "front"), &label(id, "back"), &label(id, "y"))
+        }
         Some(p) => FrameDefinition::two_marker(
             &label(id, "front"),
             &label(id, "back"),
@@ -85,10 +105,21 @@ fn unit_segment(prefix: &str, id: &str, proximal_unit: Option<&str>) -> Segment 
         ),
     };
     let id = format!("{prefix}{id}");
-    Segment { name: display(&id), id, frame }
+    Segment {
+        name: display(&id),
+        id,
+        frame,
+    }
 }
 
-fn joint(id: &str, name: &str, short: &str, proximal: &str, distal: &str, signs: [Sign; 3]) -> Joint {
+fn joint(
+    id: &str,
+    name: &str,
+    short: &str,
+    proximal: &str,
+    distal: &str,
+    signs: [Sign; 3],
+) -> Joint {
     let mut motions = MOTIONS.map(str::to_owned);
     if id.ends_with("knee") {
         motions[0] = "extension".into();
@@ -152,8 +183,14 @@ pub fn thesis() -> BodyModel {
 /// assert_eq!((m.segments.len(), m.joints.len()), (15, 14));
 /// ```
 pub fn whole_body() -> BodyModel {
-    let pr = ["pelvis_right_front".to_owned(), "pelvis_right_back".to_owned()];
-    let pl = ["pelvis_left_front".to_owned(), "pelvis_left_back".to_owned()];
+    let pr = [
+        "pelvis_right_front".to_owned(),
+        "pelvis_right_back".to_owned(),
+    ];
+    let pl = [
+        "pelvis_left_front".to_owned(),
+        "pelvis_left_back".to_owned(),
+    ];
     let pelvis = Segment {
         id: "pelvis".into(),
         name: "Pelvis".into(),
@@ -164,7 +201,11 @@ pub fn whole_body() -> BodyModel {
                 from: vec![pr[1].clone(), pl[1].clone()],
                 to: vec![pr[0].clone(), pl[0].clone()],
             },
-            secondary: AxisDefinition { axis: Axis::Z, from: pl.to_vec(), to: pr.to_vec() },
+            secondary: AxisDefinition {
+                axis: Axis::Z,
+                from: pl.to_vec(),
+                to: pr.to_vec(),
+            },
         },
     };
     let mut segments = vec![
@@ -174,9 +215,19 @@ pub fn whole_body() -> BodyModel {
     ];
     let mut joints = vec![
         joint("c7_t1", "C7-T1", "C7", "thorax", "head", [Sign::Plus; 3]),
-        joint("lumbar_sacral", "Lumbar-sacral", "LumSac", "thorax", "pelvis", [Sign::Plus; 3]),
+        joint(
+            "lumbar_sacral",
+            "Lumbar-sacral",
+            "LumSac",
+            "thorax",
+            "pelvis",
+            [Sign::Plus; 3],
+        ),
     ];
-    for (side, signs) in [("right", [Sign::Plus; 3]), ("left", [Sign::Plus, Sign::Minus, Sign::Minus])] {
+    for (side, signs) in [
+        ("right", [Sign::Plus; 3]),
+        ("left", [Sign::Plus, Sign::Minus, Sign::Minus]),
+    ] {
         let prefix = format!("{side}_");
         for (id, prox) in &THESIS_UNITS[3..] {
             let seg = if *id == "thigh" {
@@ -197,7 +248,11 @@ pub fn whole_body() -> BodyModel {
             segments.push(seg);
         }
         for (id, name, short, p, d) in &THESIS_JOINTS[2..] {
-            let p = if *p == "thorax" || *p == "pelvis" { (*p).to_owned() } else { format!("{prefix}{p}") };
+            let p = if *p == "thorax" || *p == "pelvis" {
+                (*p).to_owned()
+            } else {
+                format!("{prefix}{p}")
+            };
             joints.push(joint(
                 &format!("{prefix}{id}"),
                 &format!("{} {name}", display(side)),
@@ -238,44 +293,104 @@ pub fn whole_body() -> BodyModel {
 pub fn upper_limb() -> BodyModel {
     let s = |v: &[&str]| v.iter().map(|x| (*x).to_owned()).collect::<Vec<_>>();
     let mm = s(&["m5", "m6"]);
-    let axes = |origin: Vec<String>, p: (Axis, Vec<String>, Vec<String>), q: (Axis, Vec<String>, Vec<String>)| {
+    let axes = |origin: Vec<String>,
+                p: (Axis, Vec<String>, Vec<String>),
+                q: (Axis, Vec<String>, Vec<String>)| {
         FrameDefinition::Axes {
             origin,
-            primary: AxisDefinition { axis: p.0, from: p.1, to: p.2 },
-            secondary: AxisDefinition { axis: q.0, from: q.1, to: q.2 },
+            primary: AxisDefinition {
+                axis: p.0,
+                from: p.1,
+                to: p.2,
+            },
+            secondary: AxisDefinition {
+                axis: q.0,
+                from: q.1,
+                to: q.2,
+            },
         }
     };
     let segments = vec![
         Segment {
             id: "trunk".into(),
             name: "Trunk".into(),
-            frame: axes(s(&["m2"]), (Axis::Y, s(&["m2"]), s(&["m1"])), (Axis::Z, s(&["m2"]), s(&["m3"]))),
+            frame: axes(
+                s(&["m2"]),
+                (Axis::Y, s(&["m2"]), s(&["m1"])),
+                (Axis::Z, s(&["m2"]), s(&["m3"])),
+            ),
         },
         Segment {
             id: "upper_arm".into(),
             name: "Upper arm".into(),
-            frame: axes(s(&["m4"]), (Axis::Y, s(&["m4"]), s(&["m3"])), (Axis::X, s(&["m4"]), mm.clone())),
+            frame: axes(
+                s(&["m4"]),
+                (Axis::Y, s(&["m4"]), s(&["m3"])),
+                (Axis::X, s(&["m4"]), mm.clone()),
+            ),
         },
         Segment {
             id: "forearm".into(),
             name: "Forearm".into(),
-            frame: axes(mm.clone(), (Axis::Y, mm.clone(), s(&["m4"])), (Axis::Z, s(&["m5"]), s(&["m6"]))),
+            frame: axes(
+                mm.clone(),
+                (Axis::Y, mm.clone(), s(&["m4"])),
+                (Axis::Z, s(&["m5"]), s(&["m6"])),
+            ),
         },
         Segment {
             id: "hand".into(),
             name: "Hand".into(),
-            frame: axes(s(&["m7"]), (Axis::Y, s(&["m7"]), mm), (Axis::Z, s(&["m5"]), s(&["m6"]))),
+            frame: axes(
+                s(&["m7"]),
+                (Axis::Y, s(&["m7"]), mm),
+                (Axis::Z, s(&["m5"]), s(&["m6"])),
+            ),
         },
     ];
-    let mut elbow = joint("elbow", "Elbow", "Elbow", "upper_arm", "forearm", [Sign::Plus; 3]);
-    elbow.dofs = Dofs { phi: true, theta: false, psi: true };
+    let mut elbow = joint(
+        "elbow",
+        "Elbow",
+        "Elbow",
+        "upper_arm",
+        "forearm",
+        [Sign::Plus; 3],
+    );
+    elbow.dofs = Dofs {
+        phi: true,
+        theta: false,
+        psi: true,
+    };
     elbow.motions[2] = "pronation".into();
-    let mut wrist = joint("wrist", "Wrist", "Wrist", "forearm", "hand", [Sign::Plus; 3]);
-    wrist.dofs = Dofs { phi: true, theta: true, psi: false };
-    let joints = vec![joint("shoulder", "Shoulder", "Shoulder", "trunk", "upper_arm", [Sign::Plus; 3]), elbow, wrist];
+    let mut wrist = joint(
+        "wrist",
+        "Wrist",
+        "Wrist",
+        "forearm",
+        "hand",
+        [Sign::Plus; 3],
+    );
+    wrist.dofs = Dofs {
+        phi: true,
+        theta: true,
+        psi: false,
+    };
+    let joints = vec![
+        joint(
+            "shoulder",
+            "Shoulder",
+            "Shoulder",
+            "trunk",
+            "upper_arm",
+            [Sign::Plus; 3],
+        ),
+        elbow,
+        wrist,
+    ];
     BodyModel {
         name: "upper-limb".into(),
-        description: "UM²AS (Safaee-Rad 1987): 7 markers, shoulder 3-DOF, elbow 2-DOF, wrist".into(),
+        description: "UM²AS (Safaee-Rad 1987): 7 markers, shoulder 3-DOF, elbow 2-DOF, wrist"
+            .into(),
         segments,
         joints,
     }

@@ -3,7 +3,7 @@
 //! [`parse`] (or [`read`]) turns the bytes of a C3D file into a [`C3dFile`]: the markers as a
 //! [`Trial`] in the file's `POINT:UNITS`, the residuals, the analog channels, the events, every
 //! parameter group, and the [`C3dWarning`]s for what the file bent but left unambiguous.
-//! [`write`] (or [`write_with`], for analog channels and events) stores a trial as an Intel,
+//! [`write()`] (or [`write_with`], for analog channels and events) stores a trial as an Intel,
 //! float C3D file that reads back to the same trial.
 //!
 //! The reader handles all three processor types (Intel, DEC with VAX floats, SGI/MIPS) and

@@ -6,6 +6,8 @@
 //! and for a parameter `[type: i8 (−1 char, 1 byte, 2 int16, 4 real)] [dimension count: u8]
 //! [dimensions: u8 each] [data] [description length: u8] [description]`.
 
+use std::collections::HashSet;
+
 use super::processor::{Processor, bytes2};
 use super::{C3dError, C3dWarning};
 
@@ -383,6 +385,8 @@ fn decode_value(kind: i8, data: &[u8], processor: Processor) -> ParameterValue {
 fn assemble(records: Vec<Record>, warnings: &mut Vec<C3dWarning>) -> Parameters {
     let mut groups: Vec<Group> = Vec::new();
     let mut members = Vec::new();
+    // (group id, upper-case name) of every parameter kept: duplicates found in linear time.
+    let mut kept: HashSet<(u8, String)> = HashSet::new();
     for record in records {
         match record {
             Record::Group {
@@ -418,7 +422,7 @@ fn assemble(records: Vec<Record>, warnings: &mut Vec<C3dWarning>) -> Parameters 
             warnings.push(C3dWarning::OrphanParameter { name, group_id });
             continue;
         };
-        if group.parameter(&parameter.name).is_some() {
+        if !kept.insert((group_id, parameter.name.to_ascii_uppercase())) {
             let name = format!("{}:{}", group.name, parameter.name);
             warnings.push(C3dWarning::DuplicateParameter { name });
         } else {

@@ -1,0 +1,54 @@
+//! A few small image snapshots of the main window on the demo trial at a fixed frame, rendered
+//! on the CPU (wgpu on Mesa's lavapipe; `scripts/ci-deps.sh` installs it). Update them with
+//! `UPDATE_SNAPSHOTS=true cargo test -p um2as-app --test gui_snapshots`.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use um2as_app::gui::{App, Command, ExportRegion, Tone};
+
+/// The demo, paused at `frame`, in a small window.
+fn at_frame(frame: usize) -> Harness<'static, App> {
+    let mut h = Harness::builder()
+        .with_size([1024.0, 640.0])
+        .with_step_dt(1.0 / 64.0)
+        .with_max_steps(20)
+        .with_render_cursor(false)
+        .build_eframe(|cc| App::new(cc, None));
+    h.state_mut().push(Command::Pause);
+    h.state_mut().push(Command::Seek(frame));
+    h.run();
+    assert_eq!(h.state().playback().frame(), frame);
+    h
+}
+
+#[test]
+fn main_window_on_the_demo() {
+    let mut h = at_frame(150);
+    h.snapshot("main_window_frame_150");
+}
+
+#[test]
+fn joint_dialog() {
+    let mut h = at_frame(40);
+    h.state_mut().push(Command::ShowJoints(true));
+    h.run();
+    h.snapshot("joint_dialog_frame_40");
+}
+
+#[test]
+fn exporting_the_view_writes_a_png_of_the_panel() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("view.png");
+    let mut h = at_frame(150);
+    h.state_mut().push(Command::ExportPng { path: path.clone(), region: ExportRegion::View });
+    for _ in 0..6 {
+        h.step();
+    }
+    h.run();
+    let (tone, text) = h.state().status().message().unwrap();
+    assert_eq!(tone, Tone::Info, "{text}");
+    let png = image::open(&path).unwrap();
+    let view = h.get_by_label("3-D view").rect();
+    assert!(png.width() as f32 >= view.width() && png.height() as f32 > view.height(), "{}×{}", png.width(), png.height());
+    assert!(png.width() < 1024, "cropped to the panel, not the whole window");
+}

@@ -1,0 +1,115 @@
+//! The thesis's Chapter 4 experiment: TEST8 → Gen_Mark → analysis, directly and through two
+//! virtual DLT cameras (exact, and with 0.5 px noise), with the relative error of eq. 4.10 per
+//! frame, joint and rotation. Seeds and paths are those of `tests/thesis_validation.rs`.
+
+use um2as_core::angle_table::Flags;
+use um2as_core::model::builtin;
+use um2as_genmark::test8;
+use um2as_tests::{angles, film, markers, max_error_deg, nearest_equivalent, through_tdc};
+
+/// The thesis's result (Abstract and §4.4): relative error range, mean and SD, percent; the
+/// conclusion (Ch. 5) prints the lower end as −2.4 %.
+pub const THESIS: (f64, f64, f64, f64) = (-2.5, 1.1, -0.001, 0.105);
+
+/// Pixel noise of the noisy path, px (as in `test8_through_two_noisy_cameras`).
+pub const NOISY_PX: f64 = 0.5;
+
+/// One way from TEST8's angles to computed angles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Path {
+    /// TEST8 → Gen_Mark → TDC file → analysis.
+    Direct,
+    /// Markers filmed by 2 exact cameras, calibrated on the 27-point object, triangulated.
+    ExactCameras,
+    /// As [`Path::ExactCameras`] with Gaussian noise on every image coordinate.
+    NoisyCameras,
+}
+
+impl Path {
+    /// Every path, in the report's order.
+    pub const ALL: [Self; 3] = [Self::Direct, Self::ExactCameras, Self::NoisyCameras];
+
+    /// How the report names the path.
+    pub fn label(self) -> String {
+        match self {
+            Self::Direct => "direct (TEST8 → Gen_Mark → TDC → analysis)".to_owned(),
+            Self::ExactCameras => "2 exact cameras (calibrate, triangulate, analyse)".to_owned(),
+            Self::NoisyCameras => format!("2 cameras, {NOISY_PX} px noise"),
+        }
+    }
+}
+
+/// The result of one path.
+pub struct Run {
+    /// Which path.
+    pub path: Path,
+    /// Display names of the joints, C7-T1 … wrist.
+    pub joints: Vec<String>,
+    /// Relative error (eq. 4.10), percent, per frame, joint and (φ, θ, ψ); NaN where left out.
+    pub rel: Vec<[[f64; 3]; 8]>,
+    /// Largest |computed − truth| over the values kept, degrees.
+    pub max_abs_deg: f64,
+    /// Joint-frames flagged near gimbal lock (|θ| within 5° of 90°).
+    pub near_lock: usize,
+    /// Joint-frames left out of the statistics (the near-lock ones on the noisy path only).
+    pub left_out: usize,
+    /// 3-D RMS error of the reconstructed markers, mm (camera paths).
+    pub rms_3d_mm: Option<f64>,
+}
+
+/// Runs TEST8 along `path`.
+pub fn run(path: Path) -> Run {
+    let model = builtin::thesis();
+    let truth = test8::motion(50.0);
+    let exact = markers(&model, &truth);
+    let (trial, rms_3d_mm) = match path {
+        Path::Direct => (through_tdc(&exact), None),
+        Path::ExactCameras => {
+            let f = film(&exact, 2, 0.0, 1);
+            (f.trial, Some(f.rms_3d_mm))
+        }
+        Path::NoisyCameras => {
+            let f = film(&exact, 2, NOISY_PX, 11);
+            (f.trial, Some(f.rms_3d_mm))
+        }
+    };
+    let table = angles(&model, &trial, &truth);
+    let leave_out_near_lock = path == Path::NoisyCameras;
+    let (mut rel, mut max_abs_deg, mut near_lock, mut left_out) = (Vec::new(), 0f64, 0, 0);
+    for f in 0..table.frames() {
+        let mut row = [[f64::NAN; 3]; 8];
+        for (c, col) in table.columns.iter().enumerate() {
+            let want = truth.get(f, truth.column(&col.id).expect("TEST8 joint"));
+            let flagged = table.flags(f, c).contains(Flags::NEAR_GIMBAL_LOCK);
+            near_lock += usize::from(flagged);
+            if flagged && leave_out_near_lock {
+                left_out += 1;
+                continue;
+            }
+            let got = nearest_equivalent(table.angles(f, c).to_array(), want, true);
+            for r in 0..3 {
+                row[c][r] = (got[r] - want[r]) / want[r] * 100.0;
+                max_abs_deg = max_abs_deg.max((got[r] - want[r]).to_degrees().abs());
+            }
+        }
+        rel.push(row);
+    }
+    if !leave_out_near_lock {
+        // Every value kept: the lead's helper must agree (no equivalent-set shift needed).
+        max_abs_deg = max_abs_deg.max(max_error_deg(&table, &truth));
+    }
+    let joints = table.columns.iter().map(|c| c.name.clone()).collect();
+    Run { path, joints, rel, max_abs_deg, near_lock, left_out, rms_3d_mm }
+}
+
+impl Run {
+    /// Every kept relative error, percent.
+    pub fn all_rel(&self) -> impl Iterator<Item = f64> + '_ {
+        self.rel.iter().flat_map(|row| row.iter().flatten().copied())
+    }
+
+    /// The relative error of joint `j`, rotation `r`, per frame (frame numbers from 1).
+    pub fn series(&self, j: usize, r: usize) -> Vec<(f64, f64)> {
+        self.rel.iter().enumerate().map(|(f, row)| ((f + 1) as f64, row[j][r])).collect()
+    }
+}
