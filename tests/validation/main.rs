@@ -38,6 +38,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     std::fs::create_dir_all(&dir)?;
     plot::register_font()?;
     let runs: Vec<_> = test8_paths::Path::ALL.into_iter().map(test8_paths::run).collect();
+    let precision: Vec<_> = test8_paths::Path::PRECISION.into_iter().map(test8_paths::run).collect();
     for (j, id) in um2as_core::model::builtin::THESIS_JOINTS.iter().map(|j| j.0).enumerate() {
         let path = dir.join(format!("test8_{id}.png"));
         plot::save(&figures::test8_joint(&runs, j), &path)?;
@@ -53,7 +54,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         studies.push(study);
     }
     let machine = machine::describe();
-    let text = report::markdown(&machine, &runs, &studies, start.elapsed().as_secs_f64());
+    let text = report::markdown(&machine, &runs, &precision, &studies, start.elapsed().as_secs_f64());
     let out = docs().join("VALIDATION.md");
     atomic::write(&out, text.as_bytes())?;
     println!("wrote {} in {:.1} s", out.display(), start.elapsed().as_secs_f64());

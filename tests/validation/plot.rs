@@ -4,7 +4,7 @@
 
 use crate::atomic;
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{DefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
 use std::error::Error;
 use std::path::Path;
@@ -129,10 +129,10 @@ fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result
     }
 }
 
-fn lines<X, Y>(chart: &mut ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, Y>>, p: &Panel) -> Result<(), Box<dyn Error>>
+fn lines<'a, 'b: 'a, X, Y>(chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<X, Y>>, p: &Panel) -> Result<(), Box<dyn Error>>
 where
-    X: Ranged<ValueType = f64, FormatOption = DefaultFormatting> + ValueFormatter<f64>,
-    Y: Ranged<ValueType = f64, FormatOption = DefaultFormatting> + ValueFormatter<f64>,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     chart
         .configure_mesh()

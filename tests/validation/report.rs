@@ -8,9 +8,10 @@ use crate::stats::Summary;
 use crate::test8_paths::{NOISY_PX, Path, Run, THESIS};
 
 /// The whole report.
-pub fn markdown(m: &Machine, runs: &[Run], studies: &[Study], seconds: f64) -> String {
+pub fn markdown(m: &Machine, runs: &[Run], precision: &[Run], studies: &[Study], seconds: f64) -> String {
     let mut s = header(m, seconds);
     s.push_str(&test8_section(runs));
+    s.push_str(&precision_section(precision));
     s.push_str(&plots_section(runs));
     s.push_str(&noise_report::section(studies));
     s
@@ -96,6 +97,16 @@ fn test8_section(runs: &[Run]) -> String {
          experiment is exact to double-precision round-off, as `tests/thesis_validation.rs` asserts \
          (≤ 1e-9°; ≤ 1e-6° through exact cameras).\n\n",
     );
+    s
+}
+
+fn precision_section(runs: &[Run]) -> String {
+    let mut s = String::from("| precision | min (%) | max (%) | mean (%) | SD (%) | max abs. error (°) |\n|---|---:|---:|---:|---:|---:|\n");
+    for run in runs {
+        let r = Summary::of(run.all_rel());
+        s.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", run.path.label(), pct(r.min), pct(r.max), pct(r.mean), pct(r.sd), deg(run.max_abs_deg)));
+    }
+    s.push('\n');
     s
 }
 

@@ -4,6 +4,7 @@
 
 use um2as_core::angle_table::Flags;
 use um2as_core::model::builtin;
+use um2as_core::trial::Trial;
 use um2as_genmark::test8;
 use um2as_tests::{angles, film, markers, max_error_deg, nearest_equivalent, through_tdc};
 
@@ -23,11 +24,18 @@ pub enum Path {
     ExactCameras,
     /// As [`Path::ExactCameras`] with Gaussian noise on every image coordinate.
     NoisyCameras,
+    /// Direct, with every marker coordinate rounded to single precision (`f32`).
+    SingleMarkers,
+    /// Direct, with every marker coordinate rounded to 0.01 mm (a file with 2 decimals).
+    TwoDecimalMarkers,
 }
 
 impl Path {
     /// Every path, in the report's order.
     pub const ALL: [Self; 3] = [Self::Direct, Self::ExactCameras, Self::NoisyCameras];
+
+    /// The precision experiments, in the report's order.
+    pub const PRECISION: [Self; 2] = [Self::SingleMarkers, Self::TwoDecimalMarkers];
 
     /// How the report names the path.
     pub fn label(self) -> String {
@@ -35,6 +43,8 @@ impl Path {
             Self::Direct => "direct (TEST8 → Gen_Mark → TDC → analysis)".to_owned(),
             Self::ExactCameras => "2 exact cameras (calibrate, triangulate, analyse)".to_owned(),
             Self::NoisyCameras => format!("2 cameras, {NOISY_PX} px noise"),
+            Self::SingleMarkers => "direct, markers rounded to single precision (`f32`)".to_owned(),
+            Self::TwoDecimalMarkers => "direct, markers rounded to 0.01 mm".to_owned(),
         }
     }
 }
@@ -72,6 +82,8 @@ pub fn run(path: Path) -> Run {
             let f = film(&exact, 2, NOISY_PX, 11);
             (f.trial, Some(f.rms_3d_mm))
         }
+        Path::SingleMarkers => (rounded(&exact, |x| f64::from(x as f32)), None),
+        Path::TwoDecimalMarkers => (rounded(&exact, |x| (x * 100.0).round() / 100.0), None),
     };
     let table = angles(&model, &trial, &truth);
     let leave_out_near_lock = path == Path::NoisyCameras;
@@ -100,6 +112,12 @@ pub fn run(path: Path) -> Run {
     }
     let joints = table.columns.iter().map(|c| c.name.clone()).collect();
     Run { path, joints, rel, max_abs_deg, near_lock, left_out, rms_3d_mm }
+}
+
+/// The trial with `round` applied to every coordinate.
+fn rounded(trial: &Trial, round: impl Fn(f64) -> f64) -> Trial {
+    let xyz = trial.positions().iter().map(|x| round(*x)).collect();
+    Trial::new(trial.labels().to_vec(), trial.rate_hz(), trial.unit(), xyz).expect("same shape")
 }
 
 impl Run {

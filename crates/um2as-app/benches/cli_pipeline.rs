@@ -31,12 +31,22 @@ struct Options {
 }
 
 fn options() -> Options {
-    let mut o = Options { frames: 1_000_000, runs: 3, write_trial: None };
+    let mut o = Options {
+        frames: 1_000_000,
+        runs: 3,
+        write_trial: None,
+    };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--frames" => o.frames = args.next().and_then(|v| v.parse().ok()).unwrap_or(o.frames),
-            "--runs" => o.runs = args.next().and_then(|v| v.parse().ok()).unwrap_or(o.runs).max(1),
+            "--runs" => {
+                o.runs = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(o.runs)
+                    .max(1)
+            }
             "--write-trial" => o.write_trial = args.next().map(Into::into),
             _ => {} // `cargo bench` passes `--bench`
         }
@@ -73,19 +83,39 @@ fn main() {
     let o = options();
     let t = Instant::now();
     let trial = whole_body_trial(o.frames);
-    eprintln!("generated {} frames × {} markers in {:.1} s", trial.frames(), trial.markers(), t.elapsed().as_secs_f64());
+    eprintln!(
+        "generated {} frames × {} markers in {:.1} s",
+        trial.frames(),
+        trial.markers(),
+        t.elapsed().as_secs_f64()
+    );
     if let Some(path) = &o.write_trial {
         let mut bytes = Vec::new();
         csv_markers::write(&trial, &mut bytes).expect("writing to memory");
         std::fs::write(path, &bytes).expect("writing the trial");
-        report("trial_bytes", bytes.len() as f64, "B", "trial CSV file size");
-        report("trial_memory", (trial.positions().len() * 8) as f64, "B", "trial in memory (positions)");
+        report(
+            "trial_bytes",
+            bytes.len() as f64,
+            "B",
+            "trial CSV file size",
+        );
+        report(
+            "trial_memory",
+            (trial.positions().len() * 8) as f64,
+            "B",
+            "trial in memory (positions)",
+        );
         return;
     }
     let frames = trial.frames() as f64;
     let marker_frames = frames * trial.markers() as f64;
     report("frames", frames, "frames", "trial frames");
-    report("markers", trial.markers() as f64, "markers", "trial markers");
+    report(
+        "markers",
+        trial.markers() as f64,
+        "markers",
+        "trial markers",
+    );
     analysis(&trial, o.runs);
     parsing(&trial, o.runs, marker_frames);
     triangulation(&trial, o.runs, marker_frames);
@@ -96,8 +126,15 @@ fn analysis(trial: &Trial, runs: usize) {
     let model = builtin::whole_body();
     let selection = Selection::all(&model);
     let joint_frames = trial.frames() as f64 * model.joints.len() as f64;
-    let d = median(runs, || analyse(trial, &model, &selection).expect("the trial fits"));
-    report("analysis", joint_frames / d.as_secs_f64() / 1e6, "M joint-frames/s", "markers -> joint angles (analyse, 1 thread)");
+    let d = median(runs, || {
+        analyse(trial, &model, &selection).expect("the trial fits")
+    });
+    report(
+        "analysis",
+        joint_frames / d.as_secs_f64() / 1e6,
+        "M joint-frames/s",
+        "markers -> joint angles (analyse, 1 thread)",
+    );
     let table = analyse(trial, &model, &selection).expect("the trial fits");
     let mut out = Vec::new();
     angles_csv::write(&table, 1, &mut out).expect("writing to memory");
@@ -106,52 +143,127 @@ fn analysis(trial: &Trial, runs: usize) {
         out.clear();
         angles_csv::write(&table, 1, &mut out).expect("writing to memory");
     });
-    report("angles_csv_write", capacity as f64 / d.as_secs_f64() / 1e6, "MB/s", "angle CSV write (angles_csv::write)");
-    report("angles_csv_bytes", capacity as f64 / 1e6, "MB", "angle CSV size");
+    report(
+        "angles_csv_write",
+        capacity as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "angle CSV write (angles_csv::write)",
+    );
+    report(
+        "angles_csv_bytes",
+        capacity as f64 / 1e6,
+        "MB",
+        "angle CSV size",
+    );
 }
 
 fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
     let mut text = Vec::new();
     tdc::write(trial, &mut text).expect("writing to memory");
     let d = median(runs, || tdc::parse(&text).expect("reads back"));
-    report("tdc_parse", text.len() as f64 / d.as_secs_f64() / 1e6, "MB/s", "TDC parse (tdc::parse)");
+    report(
+        "tdc_parse",
+        text.len() as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "TDC parse (tdc::parse)",
+    );
     text.clear();
     csv_markers::write(trial, &mut text).expect("writing to memory");
     let options = csv_markers::ReadOptions::default();
-    let d = median(runs, || csv_markers::parse(&text, &options).expect("reads back"));
-    report("csv_parse", text.len() as f64 / d.as_secs_f64() / 1e6, "MB/s", "CSV markers parse (csv_markers::parse)");
-    report("csv_parse_s", d.as_secs_f64(), "s", "CSV markers parse, whole trial");
+    let d = median(runs, || {
+        csv_markers::parse(&text, &options).expect("reads back")
+    });
+    report(
+        "csv_parse",
+        text.len() as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "CSV markers parse (csv_markers::parse)",
+    );
+    report(
+        "csv_parse_s",
+        d.as_secs_f64(),
+        "s",
+        "CSV markers parse, whole trial",
+    );
     text.clear();
     trc::write(trial, "bench.trc", &mut text).expect("writing to memory");
     let d = median(runs, || trc::parse(&text).expect("reads back"));
-    report("trc_parse", text.len() as f64 / d.as_secs_f64() / 1e6, "MB/s", "TRC parse (trc::parse)");
+    report(
+        "trc_parse",
+        text.len() as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "TRC parse (trc::parse)",
+    );
     text.clear();
     c3d::write(&mut text, trial).expect("writing to memory");
     let d = median(runs, || c3d::parse(&text).expect("reads back"));
-    report("c3d_read", marker_frames / d.as_secs_f64() / 1e6, "M marker-frames/s", "C3D read (c3d::parse)");
-    report("c3d_read_mb", text.len() as f64 / d.as_secs_f64() / 1e6, "MB/s", "C3D read (c3d::parse)");
+    report(
+        "c3d_read",
+        marker_frames / d.as_secs_f64() / 1e6,
+        "M marker-frames/s",
+        "C3D read (c3d::parse)",
+    );
+    report(
+        "c3d_read_mb",
+        text.len() as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "C3D read (c3d::parse)",
+    );
 }
 
 fn triangulation(trial: &Trial, runs: usize, marker_frames: f64) {
     let cams = cameras::place(&Rig::default());
-    let views: Vec<_> = cams.iter().enumerate().map(|(k, c)| cameras::views(&c.camera, trial, &Imaging::default(), k as u64)).collect();
+    let views: Vec<_> = cams
+        .iter()
+        .enumerate()
+        .map(|(k, c)| cameras::views(&c.camera, trial, &Imaging::default(), k as u64))
+        .collect();
     let cameras: Vec<_> = cams.iter().map(|c| c.camera).collect();
-    let d = median(runs, || reconstruct(&cameras, &views, trial.unit()).expect("two consistent views"));
-    report("triangulation", marker_frames / d.as_secs_f64() / 1e6, "M marker-frames/s", "2-camera triangulation (reconstruct, 1 thread)");
+    let d = median(runs, || {
+        reconstruct(&cameras, &views, trial.unit()).expect("two consistent views")
+    });
+    report(
+        "triangulation",
+        marker_frames / d.as_secs_f64() / 1e6,
+        "M marker-frames/s",
+        "2-camera triangulation (reconstruct, 1 thread)",
+    );
 }
 
 fn calibration() {
-    let rig = Rig { cameras: 8, ..Rig::default() };
+    let rig = Rig {
+        cameras: 8,
+        ..Rig::default()
+    };
     let object = cameras::calibration_object(rig.target);
     let mut rng = Rng::new(7);
-    let noise = Imaging { pixel_noise: 0.3, ..Imaging::default() };
+    let noise = Imaging {
+        pixel_noise: 0.3,
+        ..Imaging::default()
+    };
     let sets: Vec<Vec<ControlPoint>> = cameras::place(&rig)
         .iter()
         .map(|c| {
             let image = cameras::image_points(&c.camera, &object, &noise, &mut rng);
-            object.iter().zip(image).map(|((_, w), (_, i))| ControlPoint { world: *w, image: i }).collect()
+            object
+                .iter()
+                .zip(image)
+                .map(|((_, w), (_, i))| ControlPoint {
+                    world: *w,
+                    image: i,
+                })
+                .collect()
         })
         .collect();
-    let d = median(101, || sets.iter().map(|s| dlt::calibrate(s).expect("a 3-D object").rms_px).sum::<f64>());
-    report("calibration_8", d.as_secs_f64() * 1e3, "ms", "8-camera calibration, 27 points each (dlt::calibrate)");
+    let d = median(101, || {
+        sets.iter()
+            .map(|s| dlt::calibrate(s).expect("a 3-D object").rms_px)
+            .sum::<f64>()
+    });
+    report(
+        "calibration_8",
+        d.as_secs_f64() * 1e3,
+        "ms",
+        "8-camera calibration, 27 points each (dlt::calibrate)",
+    );
 }

@@ -82,8 +82,10 @@ impl TrialFormat {
     /// # Errors
     /// [`FileError::UnknownFormat`] for an extension that is not a trial format.
     pub fn require(path: &Path) -> Result<Self, FileError> {
-        Self::of(path)
-            .ok_or_else(|| FileError::UnknownFormat { path: path.to_owned(), expected: TRIAL_EXTENSIONS })
+        Self::of(path).ok_or_else(|| FileError::UnknownFormat {
+            path: path.to_owned(),
+            expected: TRIAL_EXTENSIONS,
+        })
     }
 
     /// The format's usual name, e.g. `"TDC"`.
@@ -129,21 +131,33 @@ fn extension(path: &Path) -> Option<String> {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> FileError + '_ {
-    move |source| FileError::Io { path: path.to_owned(), source }
+    move |source| FileError::Io {
+        path: path.to_owned(),
+        source,
+    }
 }
 
 fn parse_err(path: &Path) -> impl Fn(String) -> FileError + '_ {
-    move |message| FileError::Parse { path: path.to_owned(), message: one_line(&message) }
+    move |message| FileError::Parse {
+        path: path.to_owned(),
+        message: one_line(&message),
+    }
 }
 
 /// A message on one line: line breaks (and the source snippets some parsers draw under them)
 /// become `"; "`.
 pub fn one_line(message: &str) -> String {
     let is_snippet = |l: &str| {
-        let t = l.trim_start_matches(|c: char| c.is_ascii_digit()).trim_start();
+        let t = l
+            .trim_start_matches(|c: char| c.is_ascii_digit())
+            .trim_start();
         t.starts_with('|') || t.starts_with('^')
     };
-    let parts: Vec<&str> = message.lines().map(str::trim).filter(|l| !l.is_empty() && !is_snippet(l)).collect();
+    let parts: Vec<&str> = message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !is_snippet(l))
+        .collect();
     parts.join("; ")
 }
 
@@ -193,18 +207,34 @@ pub fn parse_trial(bytes: &[u8], format: TrialFormat) -> Result<LoadedTrial, Str
         TrialFormat::Tdc => (tdc::parse(bytes).map_err(|e| e.to_string())?, Vec::new()),
         TrialFormat::Csv => {
             let options = csv_markers::ReadOptions::default();
-            (csv_markers::parse(bytes, &options).map_err(|e| e.to_string())?, Vec::new())
+            (
+                csv_markers::parse(bytes, &options).map_err(|e| e.to_string())?,
+                Vec::new(),
+            )
         }
         TrialFormat::Trc => {
             let f = trc::parse(bytes).map_err(|e| e.to_string())?;
-            (f.trial, f.warnings.iter().map(ToString::to_string).collect())
+            (
+                f.trial,
+                f.warnings.iter().map(ToString::to_string).collect(),
+            )
         }
         TrialFormat::C3d => {
             let f = c3d::parse(bytes).map_err(|e| e.to_string())?;
-            (f.trial, f.warnings.iter().map(|w| one_line(&w.to_string())).collect())
+            (
+                f.trial,
+                f.warnings
+                    .iter()
+                    .map(|w| one_line(&w.to_string()))
+                    .collect(),
+            )
         }
     };
-    Ok(LoadedTrial { trial, format, warnings })
+    Ok(LoadedTrial {
+        trial,
+        format,
+        warnings,
+    })
 }
 
 /// Writes a trial to a file, by extension, atomically.
@@ -221,12 +251,20 @@ pub fn save_trial(trial: &Trial, path: &Path, inputs: &[&Path]) -> Result<(), Fi
 ///
 /// # Errors
 /// The writer's errors.
-pub fn write_trial(trial: &Trial, format: TrialFormat, path: &Path, w: &mut dyn Write) -> std::io::Result<()> {
+pub fn write_trial(
+    trial: &Trial,
+    format: TrialFormat,
+    path: &Path,
+    w: &mut dyn Write,
+) -> std::io::Result<()> {
     match format {
         TrialFormat::Tdc => tdc::write(trial, w),
         TrialFormat::Csv => csv_markers::write(trial, w),
         TrialFormat::Trc => {
-            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             trc::write(trial, &name, w)
         }
         TrialFormat::C3d => c3d::write(w, trial).map_err(|e| match e {
@@ -257,7 +295,9 @@ pub fn write_angles(
 
 /// The storage name of an output file: its stem (`walk_angles` for `walk_angles.mot`).
 pub fn storage_name(path: &Path) -> String {
-    path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "angles".to_owned())
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "angles".to_owned())
 }
 
 /// Reads a DLT camera file (`parameter,value`, L1 … L11).
@@ -285,7 +325,8 @@ pub type Labelled<const N: usize> = Vec<(String, [f64; N], usize)>;
 /// [`FileError`] naming the file, line and field.
 pub fn load_points3d(path: &Path) -> Result<Labelled<3>, FileError> {
     let bytes = read_bytes(path)?;
-    let points = calibration_files::parse_points3d(&bytes).map_err(|e| parse_err(path)(e.to_string()))?;
+    let points =
+        calibration_files::parse_points3d(&bytes).map_err(|e| parse_err(path)(e.to_string()))?;
     Ok(with_lines(&bytes, points))
 }
 
@@ -295,7 +336,8 @@ pub fn load_points3d(path: &Path) -> Result<Labelled<3>, FileError> {
 /// [`FileError`] naming the file, line and field.
 pub fn load_points2d(path: &Path) -> Result<Labelled<2>, FileError> {
     let bytes = read_bytes(path)?;
-    let points = calibration_files::parse_points2d(&bytes).map_err(|e| parse_err(path)(e.to_string()))?;
+    let points =
+        calibration_files::parse_points2d(&bytes).map_err(|e| parse_err(path)(e.to_string()))?;
     Ok(with_lines(&bytes, points))
 }
 
@@ -307,7 +349,11 @@ fn with_lines<const N: usize>(bytes: &[u8], points: Vec<(String, [f64; N])>) -> 
         .skip(1)
         .filter(|(_, l)| !l.iter().all(u8::is_ascii_whitespace))
         .map(|(n, _)| n + 1);
-    points.into_iter().zip(rows.chain(std::iter::repeat(0))).map(|((l, p), n)| (l, p, n)).collect()
+    points
+        .into_iter()
+        .zip(rows.chain(std::iter::repeat(0)))
+        .map(|((l, p), n)| (l, p, n))
+        .collect()
 }
 
 /// Reads one camera's 2-D views (`frame,time,<label>_u,<label>_v,…`).
@@ -336,7 +382,9 @@ fn absolute(p: &Path) -> PathBuf {
 /// [`FileError::WouldOverwriteInput`].
 pub fn refuse_overwrite(path: &Path, inputs: &[&Path]) -> Result<(), FileError> {
     if inputs.iter().any(|i| same_file(i, path)) {
-        return Err(FileError::WouldOverwriteInput { path: path.to_owned() });
+        return Err(FileError::WouldOverwriteInput {
+            path: path.to_owned(),
+        });
     }
     Ok(())
 }
@@ -352,14 +400,22 @@ pub fn write_atomically(
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), FileError> {
     refuse_overwrite(path, inputs)?;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.{}.tmp", std::process::id(), unique()));
     let result = (|| {
         let file = std::fs::File::create_new(&tmp)?;
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         write(&mut w)?;
-        let file = w.into_inner().map_err(std::io::IntoInnerError::into_error)?;
+        let file = w
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
         file.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
@@ -382,23 +438,36 @@ mod tests {
 
     #[test]
     fn formats_by_extension() {
-        assert_eq!(TrialFormat::of(Path::new("a/B.TRC")), Some(TrialFormat::Trc));
+        assert_eq!(
+            TrialFormat::of(Path::new("a/B.TRC")),
+            Some(TrialFormat::Trc)
+        );
         assert_eq!(TrialFormat::of(Path::new("x.c3d")), Some(TrialFormat::C3d));
         assert_eq!(TrialFormat::of(Path::new("x")), None);
-        assert_eq!(AngleFormat::of(Path::new("x.ang")), Some(AngleFormat::Um2as));
+        assert_eq!(
+            AngleFormat::of(Path::new("x.ang")),
+            Some(AngleFormat::Um2as)
+        );
         assert_eq!(AngleFormat::of(Path::new("x.sto")), Some(AngleFormat::Mot));
     }
 
     #[test]
     fn one_line_drops_snippets() {
-        let toml = "TOML parse error at line 3, column 7\n  |\n3 | id = \n  |       ^\nexpected a value\n";
-        assert_eq!(one_line(toml), "TOML parse error at line 3, column 7; expected a value");
+        let toml =
+            "TOML parse error at line 3, column 7\n  |\n3 | id = \n  |       ^\nexpected a value\n";
+        assert_eq!(
+            one_line(toml),
+            "TOML parse error at line 3, column 7; expected a value"
+        );
     }
 
     #[test]
     fn lines_of_points_skip_blank_rows() {
         let bytes = b"label,u,v\na,1,2\n\nb,3,4\n";
-        let pts = with_lines(bytes, vec![("a".into(), [1.0, 2.0]), ("b".into(), [3.0, 4.0])]);
+        let pts = with_lines(
+            bytes,
+            vec![("a".into(), [1.0, 2.0]), ("b".into(), [3.0, 4.0])],
+        );
         assert_eq!(pts.iter().map(|p| p.2).collect::<Vec<_>>(), [2, 4]);
     }
 }

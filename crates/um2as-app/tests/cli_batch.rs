@@ -23,21 +23,35 @@ fn one_broken_file_is_reported_and_every_other_file_is_done() {
     std::fs::write(at(&dir, "notes.txt"), "not a trial").unwrap();
     let r = um2as(&["batch", arg(dir.path()), "-o", arg(out.path()), "-j", "2"]);
     assert_eq!(r.code, 1, "{}", r.stderr);
-    assert_eq!(names_in(out.path()), ["a.csv", "b.csv", "c.csv", "d.csv", "e.csv"]);
+    assert_eq!(
+        names_in(out.path()),
+        ["a.csv", "b.csv", "c.csv", "d.csv", "e.csv"]
+    );
     let ids: Vec<&str> = model.joints.iter().map(|j| j.id.as_str()).collect();
     for name in names_in(out.path()) {
         let bytes = std::fs::read(out.path().join(&name)).unwrap();
-        let table = angles_csv::parse(&bytes, &angles_csv::ReadOptions::default()).unwrap().table;
+        let table = angles_csv::parse(&bytes, &angles_csv::ReadOptions::default())
+            .unwrap()
+            .table;
         assert_angles_match(&table, &motion, &ids, TOL_DEG);
     }
     let err: Vec<&str> = r.stderr.lines().collect();
     assert_eq!(err.len(), 2, "{}", r.stderr);
-    assert!(err[0].starts_with("um2as: failed: ") && err[0].contains("broken.tdc") && err[0].contains("line 12, field 6"), "{}", err[0]);
+    assert!(
+        err[0].starts_with("um2as: failed: ")
+            && err[0].contains("broken.tdc")
+            && err[0].contains("line 12, field 6"),
+        "{}",
+        err[0]
+    );
     assert_eq!(err[1], "um2as: 1 of 6 trials failed");
     let ok = r.stdout.lines().filter(|l| l.starts_with("ok ")).count();
     assert_eq!(ok, 5, "{}", r.stdout);
     assert!(r.stdout.contains("(40 frames, 14 joints)"), "{}", r.stdout);
-    assert_eq!(r.stdout.lines().last(), Some("6 trials: 5 done, 1 failed; 1 other files skipped"));
+    assert_eq!(
+        r.stdout.lines().last(),
+        Some("6 trials: 5 done, 1 failed; 1 other files skipped")
+    );
 }
 
 #[test]
@@ -48,7 +62,16 @@ fn a_clean_folder_exits_0_and_shared_stems_keep_apart() {
         write_trial(&trial, &at(&dir, name));
     }
     let out = at(&dir, "angles");
-    let r = um2as(&["batch", arg(dir.path()), "-o", arg(&out), "-j", "1", "--model", "whole-body"]);
+    let r = um2as(&[
+        "batch",
+        arg(dir.path()),
+        "-o",
+        arg(&out),
+        "-j",
+        "1",
+        "--model",
+        "whole-body",
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert_eq!(r.stderr, "");
     assert_eq!(names_in(&out), ["run.csv", "walk.c3d.csv", "walk.tdc.csv"]);
@@ -62,11 +85,22 @@ fn a_model_that_does_not_fit_fails_every_trial_but_the_batch_still_ends_in_a_sum
     let (_, _, trial) = gait(0.1);
     write_trial(&trial, &at(&dir, "a.tdc"));
     write_trial(&trial, &at(&dir, "b.tdc"));
-    let r = um2as(&["batch", arg(dir.path()), "-o", arg(out.path()), "--model", "thesis"]);
+    let r = um2as(&[
+        "batch",
+        arg(dir.path()),
+        "-o",
+        arg(out.path()),
+        "--model",
+        "thesis",
+    ]);
     assert_eq!(r.code, 1);
     let err: Vec<&str> = r.stderr.lines().collect();
     assert_eq!(err.len(), 3, "{}", r.stderr);
-    assert!(err[0].contains("a.tdc: model 'thesis' needs markers"), "{}", err[0]);
+    assert!(
+        err[0].contains("a.tdc: model 'thesis' needs markers"),
+        "{}",
+        err[0]
+    );
     assert_eq!(r.stdout.lines().last(), Some("2 trials: 0 done, 2 failed"));
     assert!(names_in(out.path()).is_empty());
 }
@@ -76,16 +110,37 @@ fn bad_folders_are_refused_before_any_work() {
     let dir = temp();
     let r = um2as(&["batch", arg(dir.path()), "-o", arg(&at(&dir, "out"))]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("no trial files"), "{}", r.stderr);
+    assert!(
+        r.one_line_error().contains("no trial files"),
+        "{}",
+        r.stderr
+    );
     let (_, _, trial) = gait(0.1);
     write_trial(&trial, &at(&dir, "a.csv"));
     let r = um2as(&["batch", arg(dir.path()), "-o", arg(dir.path())]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("the output folder is the input folder"), "{}", r.stderr);
-    let r = um2as(&["batch", arg(&at(&dir, "nowhere")), "-o", arg(&at(&dir, "out"))]);
+    assert!(
+        r.one_line_error()
+            .contains("the output folder is the input folder"),
+        "{}",
+        r.stderr
+    );
+    let r = um2as(&[
+        "batch",
+        arg(&at(&dir, "nowhere")),
+        "-o",
+        arg(&at(&dir, "out")),
+    ]);
     assert_eq!(r.code, 1);
     assert!(r.one_line_error().contains("nowhere"), "{}", r.stderr);
-    let r = um2as(&["batch", arg(dir.path()), "-o", arg(&at(&dir, "out")), "-j", "0"]);
+    let r = um2as(&[
+        "batch",
+        arg(dir.path()),
+        "-o",
+        arg(&at(&dir, "out")),
+        "-j",
+        "0",
+    ]);
     assert_eq!(r.code, 2, "clap's usage error");
     assert_eq!(names_in(dir.path()), ["a.csv"]);
 }

@@ -20,8 +20,16 @@ fn write_with(path: &Path, write: impl FnOnce(&mut Vec<u8>) -> std::io::Result<(
 fn control_files(dir: &tempfile::TempDir, rig: &Rig, k: usize) -> (PathBuf, PathBuf, Camera) {
     let cams = cameras::place(rig);
     let object = cameras::calibration_object(rig.target);
-    let image = cameras::image_points(&cams[k].camera, &object, &Imaging::default(), &mut Rng::new(1));
-    let (p3, p2) = (at(dir, "object.csv"), at(dir, &format!("cam{k}_points.csv")));
+    let image = cameras::image_points(
+        &cams[k].camera,
+        &object,
+        &Imaging::default(),
+        &mut Rng::new(1),
+    );
+    let (p3, p2) = (
+        at(dir, "object.csv"),
+        at(dir, &format!("cam{k}_points.csv")),
+    );
     write_with(&p3, |b| cf::write_points3d(&object, b));
     write_with(&p2, |b| cf::write_points2d(&image, b));
     (p3, p2, cams[k].camera)
@@ -30,10 +38,21 @@ fn control_files(dir: &tempfile::TempDir, rig: &Rig, k: usize) -> (PathBuf, Path
 #[test]
 fn calibrate_recovers_the_camera_and_prints_the_residuals() {
     let dir = temp();
-    let rig = Rig { cameras: 8, ..Rig::default() };
+    let rig = Rig {
+        cameras: 8,
+        ..Rig::default()
+    };
     let (p3, p2, truth) = control_files(&dir, &rig, 3);
     let out = at(&dir, "cam3.camera.csv");
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&out)]);
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&out),
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let cam = cf::parse_camera(&std::fs::read(&out).unwrap()).unwrap();
     // Exact images: the fit reprojects the object to within 1e-6 px (the DLT of exact data
@@ -51,7 +70,10 @@ fn calibrate_recovers_the_camera_and_prints_the_residuals() {
         assert!(f[1].parse::<f64>().unwrap() < 1e-6, "{l}");
     }
     let rms: Vec<&str> = lines[28].split_whitespace().collect();
-    assert_eq!((rms[0], rms[2], rms[3], rms[4]), ("RMS", "over", "27", "points"));
+    assert_eq!(
+        (rms[0], rms[2], rms[3], rms[4]),
+        ("RMS", "over", "27", "points")
+    );
     assert!(rms[1].parse::<f64>().unwrap() < 1e-6);
 }
 
@@ -67,43 +89,117 @@ fn calibrate_skips_unseen_points_and_names_a_stray_label_by_line() {
     text = text.replace(&line5, &unseen);
     std::fs::write(&p2, &text).unwrap();
     let out = at(&dir, "cam.csv");
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&out)]);
-    assert_eq!(r.code, 0, "an unseen point (empty u, v) is skipped: {}", r.stderr);
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&out),
+    ]);
+    assert_eq!(
+        r.code, 0,
+        "an unseen point (empty u, v) is skipped: {}",
+        r.stderr
+    );
     assert_eq!(r.stdout.lines().count(), 1 + 26 + 1);
 
     std::fs::write(&p2, text.replacen("c07,", "c99,", 1)).unwrap();
     std::fs::remove_file(&out).unwrap();
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&out)]);
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&out),
+    ]);
     assert_eq!(r.code, 1);
     let line = r.one_line_error();
-    assert!(line.contains("cam0_points.csv: line 8") && line.contains("'c99'") && line.contains("object.csv"), "{line}");
+    assert!(
+        line.contains("cam0_points.csv: line 8")
+            && line.contains("'c99'")
+            && line.contains("object.csv"),
+        "{line}"
+    );
     assert!(!out.exists());
 
     let few: String = text.lines().take(5).map(|l| format!("{l}\n")).collect();
     std::fs::write(&p2, few).unwrap();
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&out)]);
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&out),
+    ]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("at least 6 control points, got 4"), "{}", r.stderr);
+    assert!(
+        r.one_line_error()
+            .contains("at least 6 control points, got 4"),
+        "{}",
+        r.stderr
+    );
 
     std::fs::write(&p3, "label,x,y,z\nc01,1,2,oops\n").unwrap();
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&out)]);
-    assert!(r.one_line_error().contains("object.csv: line 2, field 4"), "{}", r.stderr);
-    let r = um2as(&["calibrate", "--points3d", arg(&p3), "--points2d", arg(&p2), "-o", arg(&p2)]);
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&out),
+    ]);
+    assert!(
+        r.one_line_error().contains("object.csv: line 2, field 4"),
+        "{}",
+        r.stderr
+    );
+    let r = um2as(&[
+        "calibrate",
+        "--points3d",
+        arg(&p3),
+        "--points2d",
+        arg(&p2),
+        "-o",
+        arg(&p2),
+    ]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("refusing to overwrite an input file"), "{}", r.stderr);
+    assert!(
+        r.one_line_error()
+            .contains("refusing to overwrite an input file"),
+        "{}",
+        r.stderr
+    );
     assert!(!out.exists());
 }
 
 /// Writes the cameras of a rig and each camera's views of the trial; returns the arguments.
 fn rig_files(dir: &tempfile::TempDir, trial: &um2as_core::trial::Trial, n: usize) -> Vec<String> {
-    let cams = cameras::place(&Rig { cameras: n, ..Rig::default() });
+    let cams = cameras::place(&Rig {
+        cameras: n,
+        ..Rig::default()
+    });
     let mut args = Vec::new();
     for (k, c) in cams.iter().enumerate() {
-        let (cam, views) = (at(dir, &format!("cam{k}.camera.csv")), at(dir, &format!("cam{k}_views.csv")));
+        let (cam, views) = (
+            at(dir, &format!("cam{k}.camera.csv")),
+            at(dir, &format!("cam{k}_views.csv")),
+        );
         write_with(&cam, |b| cf::write_camera(&c.camera, b));
         let v = cameras::views(&c.camera, trial, &Imaging::default(), k as u64);
         write_with(&views, |b| cf::write_views(&v, b));
-        args.extend(["--camera".to_owned(), arg(&cam).to_owned(), "--points2d".to_owned(), arg(&views).to_owned()]);
+        args.extend([
+            "--camera".to_owned(),
+            arg(&cam).to_owned(),
+            "--points2d".to_owned(),
+            arg(&views).to_owned(),
+        ]);
     }
     args
 }
@@ -118,8 +214,20 @@ fn reconstruct_then_angles_give_back_the_truth() {
     args.extend(["-o".to_owned(), arg(&out).to_owned()]);
     let r = um2as(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains(&format!("reconstructed 30 frames × {} markers from 2 cameras", trial.markers())), "{}", r.stdout);
-    assert!(r.stdout.contains("left missing: 0 seen by fewer than 2 cameras, 0 with parallel rays"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains(&format!(
+            "reconstructed 30 frames × {} markers from 2 cameras",
+            trial.markers()
+        )),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .contains("left missing: 0 seen by fewer than 2 cameras, 0 with parallel rays"),
+        "{}",
+        r.stdout
+    );
     let back = um2as_app::files::load_trial(&out).unwrap();
     assert_eq!(back.labels(), trial.labels());
     // Exact views of exact cameras: triangulation is exact to ≈1e-9 mm at 2.4 m.
@@ -129,7 +237,10 @@ fn reconstruct_then_angles_give_back_the_truth() {
     let angles = at(&dir, "walk_angles.csv");
     let r = um2as(&["angles", arg(&out), "-o", arg(&angles)]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let table = um2as_core::io::angles_csv::parse(&std::fs::read(&angles).unwrap(), &Default::default()).unwrap().table;
+    let table =
+        um2as_core::io::angles_csv::parse(&std::fs::read(&angles).unwrap(), &Default::default())
+            .unwrap()
+            .table;
     // 1e-6 mm on 60 mm marker bases is ≈1e-8 rad ≈ 1e-6°.
     let ids: Vec<&str> = model.joints.iter().map(|j| j.id.as_str()).collect();
     assert_angles_match(&table, &motion, &ids, 1e-5);
@@ -150,14 +261,26 @@ fn reconstruct_checks_its_cameras_and_views() {
     let f: Vec<&str> = files.iter().map(String::as_str).collect();
     let r = run(&[f[0], f[1], f[2], f[3], f[4], f[5]]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("2 --camera for 1 --points2d"), "{}", r.stderr);
+    assert!(
+        r.one_line_error().contains("2 --camera for 1 --points2d"),
+        "{}",
+        r.stderr
+    );
     let r = run(&f[..4]);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("at least 2 cameras"), "{}", r.stderr);
+    assert!(
+        r.one_line_error().contains("at least 2 cameras"),
+        "{}",
+        r.stderr
+    );
     // The third camera's views lose a marker: named by file.
     let mut short = trial.labels().to_vec();
     short.pop();
-    let cam = cameras::place(&Rig { cameras: 3, ..Rig::default() })[2].camera;
+    let cam = cameras::place(&Rig {
+        cameras: 3,
+        ..Rig::default()
+    })[2]
+        .camera;
     let mut v = cameras::views(&cam, &trial, &Imaging::default(), 2);
     v.labels = short;
     v.uv.truncate(v.uv.len() - 2 * trial.frames());
@@ -165,11 +288,19 @@ fn reconstruct_checks_its_cameras_and_views() {
     let r = run(&f);
     assert_eq!(r.code, 1);
     let line = r.one_line_error();
-    assert!(line.contains("cam2_views.csv") && line.contains("cam0_views.csv"), "{line}");
+    assert!(
+        line.contains("cam2_views.csv") && line.contains("cam0_views.csv"),
+        "{line}"
+    );
     // A malformed camera file: file, line and field.
     std::fs::write(f[1], "parameter,value\nL1,abc\n").unwrap();
     let r = run(&f);
-    assert!(r.one_line_error().contains("cam0.camera.csv: line 2, field 2"), "{}", r.stderr);
+    assert!(
+        r.one_line_error()
+            .contains("cam0.camera.csv: line 2, field 2"),
+        "{}",
+        r.stderr
+    );
     let r = run(&[f[0], f[1], f[2], f[3], "-o", f[3]]);
     assert_eq!(r.code, 2, "-o given twice is clap's usage error");
     let before = std::fs::read(f[3]).unwrap();
@@ -178,7 +309,12 @@ fn reconstruct_checks_its_cameras_and_views() {
     a.extend(["-o", f[3]]);
     let r = um2as(&a);
     assert_eq!(r.code, 1);
-    assert!(r.one_line_error().contains("cam0_views.csv: refusing to overwrite an input file"), "{}", r.stderr);
+    assert!(
+        r.one_line_error()
+            .contains("cam0_views.csv: refusing to overwrite an input file"),
+        "{}",
+        r.stderr
+    );
     assert_eq!(std::fs::read(f[3]).unwrap(), before);
     assert!(!out.exists());
 }

@@ -6,12 +6,27 @@ use cli_support::*;
 
 #[test]
 fn every_command_has_help_with_an_example() {
-    for cmd in ["info", "angles", "convert", "calibrate", "reconstruct", "batch"] {
+    for cmd in [
+        "info",
+        "angles",
+        "convert",
+        "calibrate",
+        "reconstruct",
+        "batch",
+    ] {
         for flag in ["--help", "-h"] {
             let r = um2as(&[cmd, flag]);
             assert_eq!(r.code, 0, "{cmd} {flag}: {}", r.stderr);
-            let example = r.stdout.split_once("Example").map(|(_, rest)| rest).unwrap_or_else(|| panic!("{cmd} {flag}: no example:\n{}", r.stdout));
-            assert!(example.contains(&format!("um2as {cmd} ")), "{cmd} {flag}: {}", r.stdout);
+            let example = r
+                .stdout
+                .split_once("Example")
+                .map(|(_, rest)| rest)
+                .unwrap_or_else(|| panic!("{cmd} {flag}: no example:\n{}", r.stdout));
+            assert!(
+                example.contains(&format!("um2as {cmd} ")),
+                "{cmd} {flag}: {}",
+                r.stdout
+            );
         }
         let r = um2as(&["help", cmd]);
         assert_eq!(r.code, 0);
@@ -19,7 +34,14 @@ fn every_command_has_help_with_an_example() {
     }
     let r = um2as(&["--help"]);
     assert_eq!(r.code, 0);
-    for cmd in ["info", "angles", "convert", "calibrate", "reconstruct", "batch"] {
+    for cmd in [
+        "info",
+        "angles",
+        "convert",
+        "calibrate",
+        "reconstruct",
+        "batch",
+    ] {
         assert!(r.stdout.contains(cmd), "{cmd} is listed");
     }
     assert!(r.stdout.contains("Examples:\n  um2as "), "{}", r.stdout);
@@ -48,10 +70,22 @@ fn opening_the_app_on_a_missing_file_is_refused_before_any_window() {
     let r = um2as_in(dir.path(), &["walk.c3d"]);
     assert_eq!(r.code, 1);
     assert_eq!(r.one_line_error(), "um2as: walk.c3d: no such file");
+    std::fs::write(dir.path().join("notes.docx"), "x").unwrap();
+    let r = um2as_in(dir.path(), &["notes.docx"]);
+    assert_eq!(r.code, 1);
+    assert!(
+        r.one_line_error()
+            .starts_with("um2as: notes.docx: unknown file type"),
+        "{}",
+        r.stderr
+    );
 }
 
 #[test]
 fn version_is_printed() {
     let r = um2as(&["--version"]);
-    assert_eq!((r.code, r.stdout.trim()), (0, concat!("um2as ", env!("CARGO_PKG_VERSION"))));
+    assert_eq!(
+        (r.code, r.stdout.trim()),
+        (0, concat!("um2as ", env!("CARGO_PKG_VERSION")))
+    );
 }

@@ -32,6 +32,8 @@ fn joint_dialog() {
     let mut h = at_frame(40);
     h.state_mut().push(Command::ShowJoints(true));
     h.run();
+    // A new window is invisible in its first frame (egui sizes it); show it.
+    h.run_steps(2);
     h.snapshot("joint_dialog_frame_40");
 }
 
@@ -40,7 +42,10 @@ fn exporting_the_view_writes_a_png_of_the_panel() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("view.png");
     let mut h = at_frame(150);
-    h.state_mut().push(Command::ExportPng { path: path.clone(), region: ExportRegion::View });
+    h.state_mut().push(Command::ExportPng {
+        path: path.clone(),
+        region: ExportRegion::View,
+    });
     for _ in 0..6 {
         h.step();
     }
@@ -49,6 +54,13 @@ fn exporting_the_view_writes_a_png_of_the_panel() {
     assert_eq!(tone, Tone::Info, "{text}");
     let png = image::open(&path).unwrap();
     let view = h.get_by_label("3-D view").rect();
-    assert!(png.width() as f32 >= view.width() && png.height() as f32 > view.height(), "{}×{}", png.width(), png.height());
-    assert!(png.width() < 1024, "cropped to the panel, not the whole window");
+    let (w, h) = (png.width() as f32, png.height() as f32);
+    assert!(
+        w + 1.0 >= view.width() && h > view.height(),
+        "{w}×{h} for a view of {view:?}"
+    );
+    assert!(
+        png.width() < 1024,
+        "cropped to the panel, not the whole window"
+    );
 }

@@ -1,6 +1,5 @@
 //! Throwaway speed measurement (deleted after use).
 #![allow(missing_docs, clippy::print_stdout)]
-use std::time::Instant;
 use um2as_core::angle_table::{AngleColumn, AngleTable, Flags};
 use um2as_core::io::{angles_csv, csv_markers, mot, tdc, trc};
 use um2as_core::trial::Trial;
@@ -13,17 +12,43 @@ fn rng(s: &mut u64) -> f64 {
     (*s >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// CPU time of this thread (ns), robust to other processes' load.
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat").unwrap().split_whitespace().next().unwrap().parse().unwrap()
+}
+
 fn time<T>(name: &str, bytes: usize, f: impl Fn() -> T) -> T {
     let mut best = f64::MAX;
     let mut out = None;
     for _ in 0..9 {
-        let t = Instant::now();
+        let t = cpu_ns();
         let r = f();
-        best = best.min(t.elapsed().as_secs_f64());
+        best = best.min((cpu_ns() - t) as f64 * 1e-9);
         out = Some(r);
     }
     println!("{name:40} {:8.1} MB/s ({:.1} MB in {:.3} s)", bytes as f64 / best / 1e6, bytes as f64 / 1e6, best);
     out.unwrap()
+}
+
+#[inline]
+fn variant_b(s: &[u8], sep: u8, n: &mut f64) -> bool {
+    let mut rest = s;
+    loop {
+        let end = rest.iter().position(|&b| b == sep).unwrap_or(rest.len());
+        let field = &rest[..end];
+        let f = match (field.first(), field.last()) {
+            (Some(a), Some(b)) if a.is_ascii_whitespace() || b.is_ascii_whitespace() => um2as_core::io::text::trim(field),
+            _ => field,
+        };
+        if !f.is_empty() {
+            match fast_float2::parse::<f64, _>(f) {
+                Ok(v) if v.is_finite() || (v.is_nan() && f.len() == 3) => *n += v,
+                _ => return false,
+            }
+        }
+        if end == rest.len() { return true; }
+        rest = &rest[end + 1..];
+    }
 }
 
 fn main() {
@@ -52,6 +77,7 @@ fn main() {
         time("raw ryu only (ceiling)", trc_b.len(), || { let mut o: Vec<u8> = Vec::with_capacity(trc_b.len()); let mut b = ryu::Buffer::new(); for v in trial.positions() { o.extend_from_slice(b.format(*v).as_bytes()); o.push(b'\t'); } o.len() });
         time("raw fast_float split only (ceiling)", trc_b.len(), || { let mut n = 0.0; for f in trc_b.split(|b| *b == b'\t' || *b == b'\n') { if let Ok(v) = fast_float2::parse::<f64, _>(f) { n += v; } } n });
         time("raw fields loop via Fields (ceiling)", trc_b.len(), || { let mut n = 0.0; for l in trc_b.split(|b| *b == b'\n').skip(6) { let mut f = um2as_core::io::text::Fields::new(l, b'\t', 1); while let Some(Ok(v)) = f.next_number() { n += v; } } n });
+        time("variant B fields loop", trc_b.len(), || { let mut n = 0.0; for l in trc_b.split(|b| *b == b'\n').skip(6) { variant_b(l, b'\t', &mut n); } n });
         time("trc parse", trc_b.len(), || trc::parse(&trc_b).unwrap().trial.frames());
         time("csv parse", csv_b.len(), || csv_markers::parse(&csv_b, &Default::default()).unwrap().frames());
         time("tdc parse (baseline)", tdc_b.len(), || tdc::parse(&tdc_b).unwrap().frames());

@@ -93,6 +93,7 @@ pub enum AnalysisError {
 }
 
 struct PlannedJoint {
+    sequence: crate::euler::Sequence,
     proximal: Option<usize>,
     distal: usize,
     tracker: Tracker,
@@ -177,10 +178,9 @@ pub fn analyse(
         let j = model
             .joint(id)
             .ok_or_else(|| AnalysisError::UnknownJoint(id.clone()))?;
-        let tracker = Tracker::new(j.sequence, *dofs).map_err(|source| AnalysisError::Dofs {
-            joint: id.clone(),
-            source,
-        })?;
+        let tracker = Tracker::new(j.sequence, *dofs)
+            .map_err(|source| AnalysisError::Dofs { joint: id.clone(), source })?
+            .with_negative_middle(j.signs[1] == crate::model::Sign::Minus);
         let proximal = if j.proximal == LAB {
             None
         } else {
@@ -188,6 +188,7 @@ pub fn analyse(
         };
         let distal = slot(&j.distal, id)?;
         planned.push(PlannedJoint {
+            sequence: j.sequence,
             proximal,
             distal,
             tracker,
@@ -203,50 +204,124 @@ pub fn analyse(
         });
     }
     let mut table = AngleTable::with_capacity(columns, range.start, trial.rate_hz(), range.len());
-    let nseg = resolved.len();
-    let mut poses: Vec<Result<Matrix3<f64>, FrameError>> =
-        vec![Ok(Matrix3::identity()); nseg * CHUNK];
+    let mut work = Work::new(resolved.len());
     let mut start = range.start;
     while start < range.end {
         let end = (start + CHUNK).min(range.end);
-        for (k, f) in (start..end).enumerate() {
-            let frame = trial.frame(f);
-            for (s, r) in resolved.iter().enumerate() {
-                poses[k * nseg + s] = r.build(frame).map(|p| p.rotation);
-            }
-        }
-        for k in 0..end - start {
-            for pj in &mut planned {
-                let p = match pj.proximal {
-                    Some(i) => poses[k * nseg + i],
-                    None => Ok(Matrix3::identity()),
-                };
-                let d = poses[k * nseg + pj.distal];
-                match (p, d) {
-                    (Ok(p), Ok(d)) => {
-                        let t = pj.tracker.next(&(p.transpose() * d));
-                        let a = t.angles.to_array();
-                        table.angles.extend((0..3).map(|n| a[n] * pj.signs[n]));
-                        let mut fl = Flags::NONE;
-                        if t.gimbal_lock {
-                            fl = fl.with(Flags::GIMBAL_LOCK);
-                        }
-                        if t.near_lock {
-                            fl = fl.with(Flags::NEAR_GIMBAL_LOCK);
-                        }
-                        table.flags.push(fl);
-                    }
-                    (Err(e), _) | (_, Err(e)) => {
-                        pj.tracker.gap();
-                        table.angles.extend([f64::NAN; 3]);
-                        table.flags.push(flag_of(e));
-                    }
-                }
-            }
+        work.build_segments(trial, &resolved, start..end);
+        let row0 = table.flags.len() / planned.len();
+        let rows = row0 + (end - start);
+        table.angles.resize(3 * rows * planned.len(), f64::NAN);
+        table.flags.resize(rows * planned.len(), Flags::NONE);
+        let joints = planned.len();
+        for (jn, pj) in planned.iter_mut().enumerate() {
+            work.joint(pj, end - start, &mut table, |t| (row0 + t) * joints + jn);
         }
         start = end;
     }
     Ok(table)
+}
+
+/// Buffers of one chunk, allocated once per analysis: segment rotations and joint rotations in
+/// structure-of-arrays layout (`[element][frame]`), so the per-element loops vectorise.
+struct Work {
+    /// Per segment: 9 elements × CHUNK frames, row-major elements.
+    segments: Vec<Vec<f64>>,
+    /// Per segment and frame: why the frame could not be built.
+    errors: Vec<Vec<Option<FrameError>>>,
+    /// The joint rotation `B`, 9 × CHUNK.
+    b: Vec<f64>,
+    /// Principal angles, 3 × CHUNK.
+    angles: Vec<f64>,
+    lock: Vec<bool>,
+}
+
+impl Work {
+    fn new(segments: usize) -> Self {
+        Self {
+            segments: vec![vec![0.0; 9 * CHUNK]; segments],
+            errors: vec![vec![None; CHUNK]; segments],
+            b: vec![0.0; 9 * CHUNK],
+            angles: vec![0.0; 3 * CHUNK],
+            lock: vec![false; CHUNK],
+        }
+    }
+
+    fn build_segments(&mut self, trial: &Trial, resolved: &[ResolvedFrame], frames: Range<usize>) {
+        for (s, r) in resolved.iter().enumerate() {
+            let (rot, err) = (&mut self.segments[s], &mut self.errors[s]);
+            for (k, f) in frames.clone().enumerate() {
+                match r.build(trial.frame(f)) {
+                    Ok(p) => {
+                        for e in 0..9 {
+                            rot[e * CHUNK + k] = p.rotation[(e / 3, e % 3)];
+                        }
+                        err[k] = None;
+                    }
+                    Err(e) => err[k] = Some(e),
+                }
+            }
+        }
+    }
+
+    /// One joint over the chunk's `n` frames: `B = Pᵀ·D` for every frame, the principal
+    /// solutions in bulk, then the sequential continuity choice.
+    /// `slot(t)` is the index in the table's frame-major (frame, joint) order of chunk frame `t`.
+    fn joint(&mut self, pj: &mut PlannedJoint, n: usize, table: &mut AngleTable, slot: impl Fn(usize) -> usize) {
+        let d = &self.segments[pj.distal];
+        match pj.proximal {
+            Some(p) => {
+                let p = &self.segments[p];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        let out = &mut self.b[(3 * r + c) * CHUNK..][..n];
+                        let (p0, p1, p2) = (&p[r * CHUNK..][..n], &p[(3 + r) * CHUNK..][..n], &p[(6 + r) * CHUNK..][..n]);
+                        let (d0, d1, d2) = (&d[c * CHUNK..][..n], &d[(3 + c) * CHUNK..][..n], &d[(6 + c) * CHUNK..][..n]);
+                        for t in 0..n {
+                            out[t] = p0[t] * d0[t] + p1[t] * d1[t] + p2[t] * d2[t];
+                        }
+                    }
+                }
+            }
+            None => self.b[..9 * CHUNK].copy_from_slice(&d[..9 * CHUNK]),
+        }
+        let full = pj.tracker.is_full();
+        if full {
+            let m: [&[f64]; 9] = std::array::from_fn(|e| &self.b[e * CHUNK..][..n]);
+            let (phi, rest) = self.angles.split_at_mut(CHUNK);
+            let (theta, psi) = rest.split_at_mut(CHUNK);
+            pj.sequence.first_solutions(m, [phi, theta, psi], &mut self.lock[..n]);
+        }
+        for t in 0..n {
+            let failed = pj.proximal.and_then(|p| self.errors[p][t]).or(self.errors[pj.distal][t]);
+            let at = slot(t);
+            if let Some(e) = failed {
+                pj.tracker.gap();
+                table.angles[3 * at..3 * at + 3].fill(f64::NAN);
+                table.flags[at] = flag_of(e);
+                continue;
+            }
+            let r = Matrix3::from_fn(|row, col| self.b[(3 * row + col) * CHUNK + t]);
+            let tr = if full {
+                let first = [self.angles[t], self.angles[CHUNK + t], self.angles[2 * CHUNK + t]];
+                pj.tracker.choose(first, self.lock[t], &r)
+            } else {
+                pj.tracker.next(&r)
+            };
+            let a = tr.angles.to_array();
+            for k in 0..3 {
+                table.angles[3 * at + k] = a[k] * pj.signs[k];
+            }
+            let mut fl = Flags::NONE;
+            if tr.gimbal_lock {
+                fl = fl.with(Flags::GIMBAL_LOCK);
+            }
+            if tr.near_lock {
+                fl = fl.with(Flags::NEAR_GIMBAL_LOCK);
+            }
+            table.flags[at] = fl;
+        }
+    }
 }
 
 fn flag_of(e: FrameError) -> Flags {

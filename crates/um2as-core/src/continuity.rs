@@ -35,6 +35,7 @@ pub struct Tracked {
 pub struct Tracker {
     sequence: Sequence,
     dofs: Dofs,
+    middle_negative: bool,
     prev: Option<[f64; 3]>,
     prev2: Option<[f64; 3]>,
 }
@@ -49,9 +50,19 @@ impl Tracker {
         Ok(Self {
             sequence,
             dofs,
+            middle_negative: false,
             prev: None,
             prev2: None,
         })
+    }
+
+    /// Makes the *reported* middle angle, rather than the computed one, start in the principal
+    /// range: for a joint whose middle angle is reported with a minus sign (the ISB shoulder's
+    /// elevation, a negative rotation about x), a proper Euler sequence then starts from the
+    /// solution with θ ≤ 0, so that the reported θ ≥ 0.
+    pub fn with_negative_middle(mut self, negative: bool) -> Self {
+        self.middle_negative = negative;
+        self
     }
 
     /// Marks a gap (a frame without a rotation): continuity is kept with the last valid frame,
@@ -79,22 +90,37 @@ impl Tracker {
         if self.dofs.count() < 3 {
             return self.next_reduced(r);
         }
+        let d = self.sequence.solutions(r);
+        self.choose(d.first.to_array(), d.gimbal_lock, r)
+    }
+
+    /// True when the tracker computes all three rotations, so that [`Tracker::choose`] applies.
+    pub fn is_full(&self) -> bool {
+        self.dofs.count() == 3
+    }
+
+    /// The next frame, given its principal solution (from [`Sequence::first_solutions`]) and
+    /// whether it is at gimbal lock; `r` is used only at gimbal lock. For a full (3-rotation)
+    /// tracker; same result as [`Tracker::next`].
+    pub fn choose(&mut self, first: [f64; 3], gimbal_lock: bool, r: &Matrix3<f64>) -> Tracked {
         let seq = self.sequence;
-        let d = seq.solutions(r);
         let prediction = self.prediction();
-        let (angles, lock) = match (self.prev, d.gimbal_lock) {
-            (None, false) => (d.first.to_array(), false),
+        let (angles, lock) = match (self.prev, gimbal_lock) {
+            (None, false) if self.middle_negative && seq.is_proper_euler() && first[1] > 0.0 => {
+                let two = seq.second_solution(first);
+                ([wrap(two[0]), two[1], wrap(two[2])], false)
+            }
+            (None, false) => (first, false),
             (Some(prev), false) => {
-                let one = unwrap_all(d.first.to_array(), prev);
-                let two = unwrap_all(d.second.to_array(), prev);
-                let pick = if distance(one, prev) <= distance(two, prev) {
-                    one
-                } else {
-                    two
-                };
+                let one = unwrap_all(first, prev);
+                let two = unwrap_all(seq.second_solution(first), prev);
+                let pick = if distance(one, prev) <= distance(two, prev) { one } else { two };
                 (pick, false)
             }
-            (_, true) => (self.split_at_lock(r, d.first.theta, prediction), true),
+            (_, true) => {
+                let theta = seq.solutions(r).first.theta;
+                (self.split_at_lock(r, theta, prediction), true)
+            }
         };
         let near_lock = if seq.is_proper_euler() {
             angles[1].sin().abs() < NEAR_LOCK_RAD.sin()
@@ -102,11 +128,7 @@ impl Tracker {
             angles[1].cos().abs() < NEAR_LOCK_RAD.sin()
         };
         self.push(angles);
-        Tracked {
-            angles: EulerAngles::from_array(angles),
-            gimbal_lock: lock,
-            near_lock,
-        }
+        Tracked { angles: EulerAngles::from_array(angles), gimbal_lock: lock, near_lock }
     }
 
     fn next_reduced(&mut self, r: &Matrix3<f64>) -> Tracked {

@@ -11,6 +11,7 @@
 
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
+use crate::fastmath::atan2;
 use std::f64::consts::PI;
 
 /// A coordinate axis of a right-handed frame.
@@ -191,52 +192,68 @@ impl Sequence {
     /// At gimbal lock the first angle of both solutions is set to 0 and the third carries the
     /// whole rotation; [`crate::continuity::Tracker`] re-splits it for continuity.
     pub fn solutions(self, r: &Matrix3<f64>) -> Decomposition {
+        let e = |row: usize, col: usize| r[(row, col)];
+        let (first, lock) = self.first_solution(e);
+        if lock {
+            let b = first[1];
+            let a = EulerAngles::new(0.0, b, self.third_given(r, 0.0, b));
+            return Decomposition { first: a, second: a, gimbal_lock: true };
+        }
+        let two = self.second_solution(first);
+        Decomposition {
+            first: EulerAngles::from_array(first),
+            second: EulerAngles::new(wrap(two[0]), two[1], wrap(two[2])),
+            gimbal_lock: false,
+        }
+    }
+
+    /// The principal solution of a rotation given by its elements, and whether it is at gimbal
+    /// lock (then the first and third angles are meaningless). One formula for one matrix and
+    /// for [`Sequence::first_solutions`].
+    #[inline(always)]
+    fn first_solution(self, e: impl Fn(usize, usize) -> f64) -> ([f64; 3], bool) {
         let (i, j, k, s) = self.frame();
         if self.is_proper_euler() {
-            let cb = r[(i, i)].clamp(-1.0, 1.0);
-            let sb = (r[(j, i)].powi(2) + r[(k, i)].powi(2)).sqrt();
-            let b = sb.atan2(cb);
-            if sb < LOCK_SIN {
-                let c = self.third_given(r, 0.0, b);
-                let a = EulerAngles::new(0.0, b, c);
-                return Decomposition {
-                    first: a,
-                    second: a,
-                    gimbal_lock: true,
-                };
-            }
-            let a = r[(j, i)].atan2(-s * r[(k, i)]);
-            let c = r[(i, j)].atan2(s * r[(i, k)]);
-            let one = EulerAngles::new(a, b, c);
-            let two = EulerAngles::new(wrap(a + PI), -b, wrap(c + PI));
-            Decomposition {
-                first: one,
-                second: two,
-                gimbal_lock: false,
-            }
+            let cb = e(i, i).clamp(-1.0, 1.0);
+            let sb = (e(j, i) * e(j, i) + e(k, i) * e(k, i)).sqrt();
+            let angles = [atan2(e(j, i), -s * e(k, i)), atan2(sb, cb), atan2(e(i, j), s * e(i, k))];
+            (angles, sb < LOCK_SIN)
         } else {
-            let sb = (s * r[(i, k)]).clamp(-1.0, 1.0);
-            let cb = (r[(i, i)].powi(2) + r[(i, j)].powi(2)).sqrt();
-            let b = sb.atan2(cb);
-            if cb < LOCK_SIN {
-                let c = self.third_given(r, 0.0, b);
-                let a = EulerAngles::new(0.0, b, c);
-                return Decomposition {
-                    first: a,
-                    second: a,
-                    gimbal_lock: true,
-                };
-            }
-            let a = (-s * r[(j, k)]).atan2(r[(k, k)]);
-            let c = (-s * r[(i, j)]).atan2(r[(i, i)]);
-            let one = EulerAngles::new(a, b, c);
-            let second_b = if b >= 0.0 { PI - b } else { -PI - b };
-            let two = EulerAngles::new(wrap(a + PI), second_b, wrap(c + PI));
-            Decomposition {
-                first: one,
-                second: two,
-                gimbal_lock: false,
-            }
+            let sb = (s * e(i, k)).clamp(-1.0, 1.0);
+            let cb = (e(i, i) * e(i, i) + e(i, j) * e(i, j)).sqrt();
+            let angles = [atan2(-s * e(j, k), e(k, k)), atan2(sb, cb), atan2(-s * e(i, j), e(i, i))];
+            (angles, cb < LOCK_SIN)
+        }
+    }
+
+    /// The other solution of the same rotation (first and third angles not wrapped).
+    #[inline(always)]
+    pub(crate) fn second_solution(self, a: [f64; 3]) -> [f64; 3] {
+        let b = if self.is_proper_euler() {
+            -a[1]
+        } else if a[1] >= 0.0 {
+            PI - a[1]
+        } else {
+            -PI - a[1]
+        };
+        [a[0] + PI, b, a[2] + PI]
+    }
+
+    /// The principal solutions of many rotations at once, in a loop the compiler vectorises.
+    /// `m[3 * row + col][n]` is element (row, col) of rotation `n`; every slice must be at least
+    /// `lock.len()` long. `lock[n]` is set where rotation `n` is at gimbal lock (there use
+    /// [`Sequence::solutions`]).
+    pub fn first_solutions(self, m: [&[f64]; 9], out: [&mut [f64]; 3], lock: &mut [bool]) {
+        let n = lock.len();
+        let m = m.map(|s| &s[..n]);
+        let [phi, theta, psi] = out;
+        let (phi, theta, psi) = (&mut phi[..n], &mut theta[..n], &mut psi[..n]);
+        for t in 0..n {
+            let (a, l) = self.first_solution(|r, c| m[3 * r + c][t]);
+            phi[t] = a[0];
+            theta[t] = a[1];
+            psi[t] = a[2];
+            lock[t] = l;
         }
     }
 

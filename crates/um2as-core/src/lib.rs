@@ -111,6 +111,7 @@ pub mod continuity;
 pub mod dlt;
 pub mod dofs;
 pub mod euler;
+pub mod fastmath;
 pub mod frame;
 pub mod io;
 pub mod model;

@@ -17,19 +17,34 @@ use um2as_core::euler::Sequence;
 /// # Errors
 /// [`CliError`] for an unreadable trial, a model or joints that do not fit it, or a failed
 /// write (in which case no output file is left).
-pub fn run(config: &AnglesConfig, out: &mut dyn Write, warn: &mut dyn FnMut(String)) -> Result<(), CliError> {
+pub fn run(
+    config: &AnglesConfig,
+    out: &mut dyn Write,
+    warn: &mut dyn FnMut(String),
+) -> Result<(), CliError> {
     let bar = progress::spinner(progress::worth_showing(progress::file_size(&config.file)));
-    let request = Request { model: &config.model, joints: config.joints.as_deref(), sequence: config.sequence };
+    let request = Request {
+        model: &config.model,
+        joints: config.joints.as_deref(),
+        sequence: config.sequence,
+    };
     let (table, first_frame) = compute(&config.file, &request, &bar, warn)?;
     bar.set_message("writing the angles");
     let result = match &config.output {
         Some(path) => files::write_atomically(path, &[&config.file], |w| {
-            files::write_angles(&table, first_frame, config.format, &files::storage_name(path), w)
+            files::write_angles(
+                &table,
+                first_frame,
+                config.format,
+                &files::storage_name(path),
+                w,
+            )
         })
         .map_err(CliError::from),
         None => {
             let name = format!("{}_angles", files::storage_name(&config.file));
-            files::write_angles(&table, first_frame, config.format, &name, out).map_err(CliError::Stdout)
+            files::write_angles(&table, first_frame, config.format, &name, out)
+                .map_err(CliError::Stdout)
         }
     };
     bar.finish_and_clear();
@@ -67,8 +82,14 @@ pub fn compute(
     let model = request.model.for_trial(&trial, path)?;
     let (model, selection) = models::select(model, request.joints, request.sequence)?;
     models::check_markers(&trial, &model, &selection, path)?;
-    bar.set_message(format!("computing {} joints × {} frames", selection.joints.len(), trial.frames()));
-    let table = analyse(&trial, &model, &selection)
-        .map_err(|e| CliError::Analysis { path: path.to_owned(), message: format!("model '{}': {e}", model.name) })?;
+    bar.set_message(format!(
+        "computing {} joints × {} frames",
+        selection.joints.len(),
+        trial.frames()
+    ));
+    let table = analyse(&trial, &model, &selection).map_err(|e| CliError::Analysis {
+        path: path.to_owned(),
+        message: format!("model '{}': {e}", model.name),
+    })?;
     Ok((table, trial.first_frame()))
 }

@@ -8,7 +8,9 @@ use um2as_core::euler::Sequence;
 /// `um2as`: human joint-motion analysis after Miller's UM²AS (1997).
 #[derive(Debug, Parser)]
 #[command(name = "um2as", version, args_conflicts_with_subcommands = true)]
-#[command(after_help = "Examples:\n  um2as                      open the app on the demo trial\n  um2as walk.c3d             open the app on a trial\n  um2as angles walk.c3d -o walk_angles.csv\n  um2as batch trials/ -o angles/ -j 2")]
+#[command(
+    after_help = "Examples:\n  um2as                      open the app on the demo trial\n  um2as walk.c3d             open the app on a trial\n  um2as angles walk.c3d -o walk_angles.csv\n  um2as batch trials/ -o angles/ -j 2"
+)]
 pub struct Cli {
     /// A trial to open in the app (.tdc, .trc, .c3d, .csv); with no FILE and no command, the app
     /// opens on the demo trial.
@@ -25,19 +27,27 @@ pub enum Command {
     #[command(after_help = "Example:\n  um2as info walk.c3d")]
     Info(InfoArgs),
     /// Compute joint angles (degrees) from a trial's markers.
-    #[command(after_help = "Examples:\n  um2as angles walk.tdc                         CSV on standard output\n  um2as angles walk.c3d -o walk.csv --joints right_hip,right_knee\n  um2as angles walk.trc -o walk.txt --model thesis --sequence XYZ\n  um2as angles walk.c3d -o walk.mot --model my_markers.toml")]
+    #[command(
+        after_help = "Examples:\n  um2as angles walk.tdc                         CSV on standard output\n  um2as angles walk.c3d -o walk.csv --joints right_hip,right_knee\n  um2as angles walk.trc -o walk.txt --model thesis --sequence XYZ\n  um2as angles walk.c3d -o walk.mot --model my_markers.toml"
+    )]
     Angles(AnglesArgs),
     /// Convert a trial between TDC, TRC, C3D and CSV (formats from the extensions).
     #[command(after_help = "Example:\n  um2as convert walk.c3d -o walk.trc")]
     Convert(ConvertArgs),
     /// Calibrate a camera by the DLT from 3-D control points and their 2-D images.
-    #[command(after_help = "Example:\n  um2as calibrate --points3d frame.csv --points2d cam1_frame.csv -o cam1.camera.csv")]
+    #[command(
+        after_help = "Example:\n  um2as calibrate --points3d frame.csv --points2d cam1_frame.csv -o cam1.camera.csv"
+    )]
     Calibrate(CalibrateArgs),
     /// Reconstruct a 3-D trial from calibrated cameras and their 2-D views.
-    #[command(after_help = "Example:\n  um2as reconstruct --camera cam1.camera.csv --points2d cam1_views.csv \\\n                    --camera cam2.camera.csv --points2d cam2_views.csv -o walk.tdc")]
+    #[command(
+        after_help = "Example:\n  um2as reconstruct --camera cam1.camera.csv --points2d cam1_views.csv \\\n                    --camera cam2.camera.csv --points2d cam2_views.csv -o walk.tdc"
+    )]
     Reconstruct(ReconstructArgs),
     /// Compute the joint angles of every trial in a folder, in parallel; one angle CSV each.
-    #[command(after_help = "Example:\n  um2as batch trials/ -o angles/ --model whole-body -j 2\n\nA file that fails is reported and the others go on; the exit code is 1 if any failed.")]
+    #[command(
+        after_help = "Example:\n  um2as batch trials/ -o angles/ --model whole-body -j 2\n\nA file that fails is reported and the others go on; the exit code is 1 if any failed."
+    )]
     Batch(BatchArgs),
 }
 
@@ -154,6 +164,9 @@ pub struct BatchArgs {
 fn parse_sequence(s: &str) -> Result<Sequence, String> {
     Sequence::parse(s).ok_or_else(|| {
         let names: Vec<String> = Sequence::ALL.iter().map(|q| q.name()).collect();
-        format!("not a rotation sequence; expected one of {}", names.join(", "))
+        format!(
+            "not a rotation sequence; expected one of {}",
+            names.join(", ")
+        )
     })
 }

@@ -21,27 +21,45 @@ pub fn run(config: &CalibrateConfig, out: &mut dyn Write) -> Result<(), CliError
     let (labels, points) = matched(config, &p3, &p2)?;
     let fit = dlt::calibrate(&points).map_err(|e| FileError::Parse {
         path: config.points2d.clone(),
-        message: format!("{e} (points matched by label with {})", config.points3d.display()),
+        message: format!(
+            "{e} (points matched by label with {})",
+            config.points3d.display()
+        ),
     })?;
-    files::save_camera(&fit.camera, &config.output, &[&config.points3d, &config.points2d])?;
+    files::save_camera(
+        &fit.camera,
+        &config.output,
+        &[&config.points3d, &config.points2d],
+    )?;
     print_residuals(&labels, &fit, out).map_err(CliError::Stdout)
 }
 
 fn parse_error(path: &Path, line: usize, message: String) -> FileError {
-    FileError::Parse { path: path.to_owned(), message: format!("line {line}: {message}") }
+    FileError::Parse {
+        path: path.to_owned(),
+        message: format!("line {line}: {message}"),
+    }
 }
 
 fn no_repeats<const N: usize>(path: &Path, points: &Labelled<N>) -> Result<(), FileError> {
     for (k, (label, _, line)) in points.iter().enumerate() {
         if let Some((_, _, first)) = points[..k].iter().find(|p| &p.0 == label) {
-            return Err(parse_error(path, *line, format!("label '{label}' appears again (first on line {first})")));
+            return Err(parse_error(
+                path,
+                *line,
+                format!("label '{label}' appears again (first on line {first})"),
+            ));
         }
     }
     Ok(())
 }
 
 /// Control points of every 2-D point the camera sees (u and v given), in the 2-D file's order.
-fn matched(config: &CalibrateConfig, p3: &Labelled<3>, p2: &Labelled<2>) -> Result<(Vec<String>, Vec<ControlPoint>), FileError> {
+fn matched(
+    config: &CalibrateConfig,
+    p3: &Labelled<3>,
+    p2: &Labelled<2>,
+) -> Result<(Vec<String>, Vec<ControlPoint>), FileError> {
     let mut labels = Vec::new();
     let mut points = Vec::new();
     for (label, image, line) in p2 {
@@ -49,20 +67,41 @@ fn matched(config: &CalibrateConfig, p3: &Labelled<3>, p2: &Labelled<2>) -> Resu
             continue;
         }
         let Some((_, world, _)) = p3.iter().find(|p| &p.0 == label) else {
-            let msg = format!("label '{label}' is not among the 3-D points of {}", config.points3d.display());
+            let msg = format!(
+                "label '{label}' is not among the 3-D points of {}",
+                config.points3d.display()
+            );
             return Err(parse_error(&config.points2d, *line, msg));
         };
         labels.push(label.clone());
-        points.push(ControlPoint { world: *world, image: *image });
+        points.push(ControlPoint {
+            world: *world,
+            image: *image,
+        });
     }
     Ok((labels, points))
 }
 
-fn print_residuals(labels: &[String], fit: &Calibration, out: &mut dyn Write) -> std::io::Result<()> {
-    let width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0).max(5);
+fn print_residuals(
+    labels: &[String],
+    fit: &Calibration,
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
+    let width = labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(5);
     writeln!(out, "{:<width$}  residual (px)", "point")?;
     for (l, r) in labels.iter().zip(&fit.residuals_px) {
         writeln!(out, "{l:<width$}  {r:.6}")?;
     }
-    writeln!(out, "{:<width$}  {:.6} over {} points", "RMS", fit.rms_px, labels.len())
+    writeln!(
+        out,
+        "{:<width$}  {:.6} over {} points",
+        "RMS",
+        fit.rms_px,
+        labels.len()
+    )
 }

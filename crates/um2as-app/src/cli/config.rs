@@ -4,7 +4,9 @@
 use super::args::{self, Cli, Command, FormatArg, UnitArg};
 use super::error::CliError;
 use super::models::{self, ModelChoice};
-use crate::files::{ANGLE_EXTENSIONS, AngleFormat, FileError, TrialFormat, refuse_overwrite, same_file};
+use crate::files::{
+    ANGLE_EXTENSIONS, AngleFormat, FileError, TrialFormat, refuse_overwrite, same_file,
+};
 use std::path::{Path, PathBuf};
 use um2as_core::euler::Sequence;
 use um2as_core::units::LengthUnit;
@@ -110,16 +112,12 @@ impl Invocation {
     /// [`CliError`] for arguments that do not fit together or name unusable files.
     pub fn from_cli(cli: Cli) -> Result<Self, CliError> {
         let Some(command) = cli.command else {
-            if let Some(f) = &cli.file
-                && !f.is_file()
-            {
-                let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
-                return Err(FileError::Io { path: f.clone(), source }.into());
-            }
-            return Ok(Self::App(cli.file));
+            return Ok(Self::App(cli.file.map(app_file).transpose()?));
         };
         Ok(Self::Run(match command {
-            Command::Info(a) => Config::Info(InfoConfig { file: trial_input(a.file)? }),
+            Command::Info(a) => Config::Info(InfoConfig {
+                file: trial_input(a.file)?,
+            }),
             Command::Angles(a) => Config::Angles(angles(a)?),
             Command::Convert(a) => Config::Convert(convert(a)?),
             Command::Calibrate(a) => Config::Calibrate(calibrate(a)?),
@@ -127,6 +125,17 @@ impl Invocation {
             Command::Batch(a) => Config::Batch(batch(a)?),
         }))
     }
+}
+
+/// The app's trial: it must exist and be of a known format, so that a typo is reported on the
+/// terminal rather than in a window.
+fn app_file(path: PathBuf) -> Result<PathBuf, CliError> {
+    TrialFormat::require(&path)?;
+    if !path.is_file() {
+        let source = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
+        return Err(FileError::Io { path, source }.into());
+    }
+    Ok(path)
 }
 
 /// A trial input: its extension must name a format.
@@ -153,19 +162,33 @@ fn angles(a: args::AnglesArgs) -> Result<AnglesConfig, CliError> {
     if let ModelChoice::Given(m) = &model {
         models::select(m.clone(), a.joints.as_deref(), a.sequence)?;
     }
-    Ok(AnglesConfig { file, output: a.output, format, model, joints: a.joints, sequence: a.sequence })
+    Ok(AnglesConfig {
+        file,
+        output: a.output,
+        format,
+        model,
+        joints: a.joints,
+        sequence: a.sequence,
+    })
 }
 
 fn convert(a: args::ConvertArgs) -> Result<ConvertConfig, CliError> {
     let input = trial_input(a.file)?;
     TrialFormat::require(&a.output)?;
     refuse_overwrite(&a.output, &[&input])?;
-    Ok(ConvertConfig { input, output: a.output })
+    Ok(ConvertConfig {
+        input,
+        output: a.output,
+    })
 }
 
 fn calibrate(a: args::CalibrateArgs) -> Result<CalibrateConfig, CliError> {
     refuse_overwrite(&a.output, &[&a.points3d, &a.points2d])?;
-    Ok(CalibrateConfig { points3d: a.points3d, points2d: a.points2d, output: a.output })
+    Ok(CalibrateConfig {
+        points3d: a.points3d,
+        points2d: a.points2d,
+        output: a.output,
+    })
 }
 
 fn reconstruct(a: args::ReconstructArgs) -> Result<ReconstructConfig, CliError> {
@@ -177,22 +200,37 @@ fn reconstruct(a: args::ReconstructArgs) -> Result<ReconstructConfig, CliError> 
         )));
     }
     if a.camera.len() < 2 {
-        return Err(CliError::invalid("reconstruction needs at least 2 cameras (--camera C1 --points2d V1 --camera C2 --points2d V2)"));
+        return Err(CliError::invalid(
+            "reconstruction needs at least 2 cameras (--camera C1 --points2d V1 --camera C2 --points2d V2)",
+        ));
     }
     TrialFormat::require(&a.output)?;
-    let inputs: Vec<&Path> = a.camera.iter().chain(&a.views).map(PathBuf::as_path).collect();
+    let inputs: Vec<&Path> = a
+        .camera
+        .iter()
+        .chain(&a.views)
+        .map(PathBuf::as_path)
+        .collect();
     refuse_overwrite(&a.output, &inputs)?;
     let unit = match a.unit {
         UnitArg::Mm => LengthUnit::Millimetre,
         UnitArg::M => LengthUnit::Metre,
     };
-    Ok(ReconstructConfig { cameras: a.camera.into_iter().zip(a.views).collect(), output: a.output, unit })
+    Ok(ReconstructConfig {
+        cameras: a.camera.into_iter().zip(a.views).collect(),
+        output: a.output,
+        unit,
+    })
 }
 
 fn batch(a: args::BatchArgs) -> Result<BatchConfig, CliError> {
     if !a.dir.is_dir() {
         let source = std::io::Error::new(std::io::ErrorKind::NotFound, "not a folder");
-        return Err(FileError::Io { path: a.dir, source }.into());
+        return Err(FileError::Io {
+            path: a.dir,
+            source,
+        }
+        .into());
     }
     if same_file(&a.dir, &a.output) {
         return Err(CliError::invalid(format!(
@@ -201,5 +239,10 @@ fn batch(a: args::BatchArgs) -> Result<BatchConfig, CliError> {
         )));
     }
     let model = ModelChoice::from_arg(a.model.as_deref())?;
-    Ok(BatchConfig { dir: a.dir, out_dir: a.output, model, jobs: a.jobs.map(usize::from) })
+    Ok(BatchConfig {
+        dir: a.dir,
+        out_dir: a.output,
+        model,
+        jobs: a.jobs.map(usize::from),
+    })
 }

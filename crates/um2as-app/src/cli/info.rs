@@ -2,6 +2,7 @@
 
 use super::config::InfoConfig;
 use super::error::CliError;
+use super::progress;
 use crate::files::{self, TrialFormat};
 use std::io::Write;
 use um2as_core::model::builtin;
@@ -13,8 +14,19 @@ use um2as_core::trial::Trial;
 /// # Errors
 /// [`CliError`] when the file cannot be read, or standard output fails.
 pub fn run(config: &InfoConfig, out: &mut dyn Write) -> Result<(), CliError> {
-    let loaded = files::load_trial_with_warnings(&config.file)?;
-    write_info(&config.file, loaded.format, &loaded.trial, &loaded.warnings, out).map_err(CliError::Stdout)
+    let bar = progress::spinner(progress::worth_showing(progress::file_size(&config.file)));
+    bar.set_message(format!("reading {}", config.file.display()));
+    let loaded = files::load_trial_with_warnings(&config.file);
+    bar.finish_and_clear();
+    let loaded = loaded?;
+    write_info(
+        &config.file,
+        loaded.format,
+        &loaded.trial,
+        &loaded.warnings,
+        out,
+    )
+    .map_err(CliError::Stdout)
 }
 
 fn write_info(
@@ -32,20 +44,41 @@ fn write_info(
     if frames == 0 {
         writeln!(out, "frames:   0")?;
     } else {
-        writeln!(out, "frames:   {frames} (numbered {first} to {})", first + frames as u64 - 1)?;
+        writeln!(
+            out,
+            "frames:   {frames} (numbered {first} to {})",
+            first + frames as u64 - 1
+        )?;
     }
     writeln!(out, "rate:     {} Hz", t.rate_hz())?;
     writeln!(out, "duration: {} s", frames as f64 / t.rate_hz())?;
     writeln!(out, "units:    {}", t.unit().symbol())?;
     let fits: Vec<&str> = builtin::NAMES
         .into_iter()
-        .filter(|n| builtin::by_name(n).is_some_and(|m| m.marker_labels().iter().all(|l| t.index_of(l).is_some())))
+        .filter(|n| {
+            builtin::by_name(n)
+                .is_some_and(|m| m.marker_labels().iter().all(|l| t.index_of(l).is_some()))
+        })
         .collect();
-    writeln!(out, "models:   {}", if fits.is_empty() { "none of the built-in models".to_owned() } else { fits.join(", ") })?;
+    writeln!(
+        out,
+        "models:   {}",
+        if fits.is_empty() {
+            "none of the built-in models".to_owned()
+        } else {
+            fits.join(", ")
+        }
+    )?;
     for w in warnings {
         writeln!(out, "warning:  {w}")?;
     }
-    let width = t.labels().iter().map(|l| l.chars().count()).max().unwrap_or(0).max(6);
+    let width = t
+        .labels()
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(6);
     writeln!(out, "{:<width$}  {:>8}  {:>5}", "marker", "missing", "gaps")?;
     for (m, label) in t.labels().iter().enumerate() {
         let (missing, gaps) = missing_and_gaps(t, m);

@@ -39,7 +39,9 @@ pub const EXIT_BAD_INPUT: u8 = 1;
 /// # Errors
 /// The exit code to end with: clap's (0 for `--help`, 2 for usage errors), or 1 for arguments
 /// that parse but do not validate.
-pub fn parse(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> Result<Invocation, ExitCode> {
+pub fn parse(
+    args: impl IntoIterator<Item = impl Into<OsString> + Clone>,
+) -> Result<Invocation, ExitCode> {
     let cli = Cli::try_parse_from(args).map_err(|e| {
         let _ = e.print();
         ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))
@@ -52,7 +54,8 @@ pub fn parse(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> Res
 pub fn run(config: &Config) -> ExitCode {
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let mut warn = |m: String| say(&m);
-    let result = execute(config, &mut out, &mut warn).and_then(|()| out.flush().map_err(CliError::Stdout));
+    let result =
+        execute(config, &mut out, &mut warn).and_then(|()| out.flush().map_err(CliError::Stdout));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
@@ -64,7 +67,11 @@ pub fn run(config: &Config) -> ExitCode {
 ///
 /// # Errors
 /// [`CliError`] from the command.
-pub fn execute(config: &Config, out: &mut dyn Write, warn: &mut dyn FnMut(String)) -> Result<(), CliError> {
+pub fn execute(
+    config: &Config,
+    out: &mut dyn Write,
+    warn: &mut dyn FnMut(String),
+) -> Result<(), CliError> {
     match config {
         Config::Info(c) => info::run(c, out),
         Config::Angles(c) => angles::run(c, out, warn),

@@ -23,14 +23,19 @@ impl ModelChoice {
     /// [`CliError::UnknownModel`] for a name that is neither; [`CliError::File`] for a file that
     /// cannot be read or is not a valid model (with the TOML line and column).
     pub fn from_arg(arg: Option<&str>) -> Result<Self, CliError> {
-        let Some(name) = arg else { return Ok(Self::Auto) };
+        let Some(name) = arg else {
+            return Ok(Self::Auto);
+        };
         if let Some(m) = builtin::by_name(name) {
             return Ok(Self::Given(m));
         }
         let path = PathBuf::from(name);
         if !path.is_file() {
             let builtins = builtin::NAMES.join(", ");
-            return Err(CliError::UnknownModel { name: name.to_owned(), builtins });
+            return Err(CliError::UnknownModel {
+                name: name.to_owned(),
+                builtins,
+            });
         }
         let bytes = crate::files::read_bytes(&path)?;
         let text = String::from_utf8_lossy(&bytes);
@@ -66,7 +71,9 @@ fn missing_labels<'a>(trial: &Trial, labels: impl IntoIterator<Item = &'a str>) 
 fn auto(trial: &Trial, path: &Path) -> Result<BodyModel, CliError> {
     let mut lacks = Vec::new();
     for name in builtin::NAMES {
-        let Some(model) = builtin::by_name(name) else { continue };
+        let Some(model) = builtin::by_name(name) else {
+            continue;
+        };
         let labels = model.marker_labels();
         let missing = missing_labels(trial, labels.iter().map(String::as_str));
         if missing.is_empty() {
@@ -74,7 +81,10 @@ fn auto(trial: &Trial, path: &Path) -> Result<BodyModel, CliError> {
         }
         lacks.push(format!("{name} lacks {}", short_list(&missing, 4)));
     }
-    Err(CliError::NoModelFits { path: path.to_owned(), lacks: lacks.join("; ") })
+    Err(CliError::NoModelFits {
+        path: path.to_owned(),
+        lacks: lacks.join("; "),
+    })
 }
 
 /// The joints to compute: `--joints` in the order given (duplicates dropped), or every joint;
@@ -99,31 +109,59 @@ pub fn select(
             ids
         }
     };
-    let unknown: Vec<String> =
-        ids.iter().filter(|id| model.joint(id).is_none()).map(|id| format!("'{id}'")).collect();
+    let unknown: Vec<String> = ids
+        .iter()
+        .filter(|id| model.joint(id).is_none())
+        .map(|id| format!("'{id}'"))
+        .collect();
     if !unknown.is_empty() || ids.is_empty() {
         let valid: Vec<&str> = model.joints.iter().map(|j| j.id.as_str()).collect();
-        let unknown = if unknown.is_empty() { "(none given)".to_owned() } else { unknown.join(", ") };
-        return Err(CliError::UnknownJoints { model: model.name.clone(), unknown, valid: valid.join(", ") });
+        let unknown = if unknown.is_empty() {
+            "(none given)".to_owned()
+        } else {
+            unknown.join(", ")
+        };
+        return Err(CliError::UnknownJoints {
+            model: model.name.clone(),
+            unknown,
+            valid: valid.join(", "),
+        });
     }
     if let Some(s) = sequence {
         for j in model.joints.iter_mut().filter(|j| ids.contains(&j.id)) {
             j.sequence = s;
         }
     }
-    let joints = ids.iter().filter_map(|id| model.joint(id).map(|j| (j.id.clone(), j.dofs))).collect();
-    Ok((model, Selection { joints, frames: None }))
+    let joints = ids
+        .iter()
+        .filter_map(|id| model.joint(id).map(|j| (j.id.clone(), j.dofs)))
+        .collect();
+    Ok((
+        model,
+        Selection {
+            joints,
+            frames: None,
+        },
+    ))
 }
 
 /// Checks that the trial has every marker the selected joints' segments use.
 ///
 /// # Errors
 /// [`CliError::MissingMarkers`] naming them.
-pub fn check_markers(trial: &Trial, model: &BodyModel, selection: &Selection, path: &Path) -> Result<(), CliError> {
+pub fn check_markers(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+    path: &Path,
+) -> Result<(), CliError> {
     let mut labels: Vec<&str> = Vec::new();
     for (id, _) in &selection.joints {
         let Some(j) = model.joint(id) else { continue };
-        for seg in [&j.proximal, &j.distal].into_iter().filter(|s| s.as_str() != LAB) {
+        for seg in [&j.proximal, &j.distal]
+            .into_iter()
+            .filter(|s| s.as_str() != LAB)
+        {
             if let Some(s) = model.segment(seg) {
                 labels.extend(s.frame.labels());
             }
@@ -133,7 +171,11 @@ pub fn check_markers(trial: &Trial, model: &BodyModel, selection: &Selection, pa
     if missing.is_empty() {
         return Ok(());
     }
-    Err(CliError::MissingMarkers { path: path.to_owned(), model: model.name.clone(), missing: short_list(&missing, 8) })
+    Err(CliError::MissingMarkers {
+        path: path.to_owned(),
+        model: model.name.clone(),
+        missing: short_list(&missing, 8),
+    })
 }
 
 #[cfg(test)]
@@ -152,7 +194,12 @@ mod tests {
 
     #[test]
     fn unknown_joints_list_the_valid_ids() {
-        let e = select(builtin::thesis(), Some(&["kne".to_owned()]), None).unwrap_err().to_string();
-        assert!(e.contains("'kne'") && e.contains("c7_t1, lumbar_sacral, hip, knee"), "{e}");
+        let e = select(builtin::thesis(), Some(&["kne".to_owned()]), None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("'kne'") && e.contains("c7_t1, lumbar_sacral, hip, knee"),
+            "{e}"
+        );
     }
 }

@@ -14,7 +14,11 @@ use um2as_core::reconstruct::{ReconstructError, Reconstruction, reconstruct};
 /// # Errors
 /// [`CliError`] for unreadable files, views that disagree, or a failed write.
 pub fn run(config: &ReconstructConfig, out: &mut dyn Write) -> Result<(), CliError> {
-    let bytes: u64 = config.cameras.iter().map(|(_, v)| progress::file_size(v)).sum();
+    let bytes: u64 = config
+        .cameras
+        .iter()
+        .map(|(_, v)| progress::file_size(v))
+        .sum();
     let bar = progress::spinner(progress::worth_showing(bytes));
     bar.set_message("reading the cameras and views");
     let mut cameras = Vec::new();
@@ -24,17 +28,35 @@ pub fn run(config: &ReconstructConfig, out: &mut dyn Write) -> Result<(), CliErr
         views.push(files::load_views(v)?);
     }
     bar.set_message("triangulating");
-    let first = config.cameras.first().map(|(_, v)| v.as_path()).unwrap_or(Path::new(""));
+    let first = config
+        .cameras
+        .first()
+        .map(|(_, v)| v.as_path())
+        .unwrap_or(Path::new(""));
     let rec = reconstruct(&cameras, &views, config.unit).map_err(|e| match e {
         ReconstructError::Inconsistent { index } => {
-            let path = config.cameras.get(index).map(|(_, v)| v.clone()).unwrap_or_default();
-            let message = format!("its markers or frames differ from those of {}", first.display());
+            let path = config
+                .cameras
+                .get(index)
+                .map(|(_, v)| v.clone())
+                .unwrap_or_default();
+            let message = format!(
+                "its markers or frames differ from those of {}",
+                first.display()
+            );
             CliError::from(FileError::Parse { path, message })
         }
-        other => CliError::from(FileError::Parse { path: first.to_owned(), message: other.to_string() }),
+        other => CliError::from(FileError::Parse {
+            path: first.to_owned(),
+            message: other.to_string(),
+        }),
     })?;
     bar.set_message(format!("writing {}", config.output.display()));
-    let inputs: Vec<&Path> = config.cameras.iter().flat_map(|(c, v)| [c.as_path(), v.as_path()]).collect();
+    let inputs: Vec<&Path> = config
+        .cameras
+        .iter()
+        .flat_map(|(c, v)| [c.as_path(), v.as_path()])
+        .collect();
     let written = files::save_trial(&rec.trial, &config.output, &inputs);
     bar.finish_and_clear();
     written?;
@@ -44,9 +66,26 @@ pub fn run(config: &ReconstructConfig, out: &mut dyn Write) -> Result<(), CliErr
 fn summary(rec: &Reconstruction, cameras: usize, out: &mut dyn Write) -> std::io::Result<()> {
     let t = &rec.trial;
     let seen: Vec<f64> = rec.rms_px.iter().copied().filter(|r| !r.is_nan()).collect();
-    let rms = if seen.is_empty() { f64::NAN } else { (seen.iter().map(|r| r * r).sum::<f64>() / seen.len() as f64).sqrt() };
+    let rms = if seen.is_empty() {
+        f64::NAN
+    } else {
+        (seen.iter().map(|r| r * r).sum::<f64>() / seen.len() as f64).sqrt()
+    };
     let max = seen.iter().copied().fold(f64::NAN, f64::max);
-    writeln!(out, "reconstructed {} frames × {} markers from {cameras} cameras", t.frames(), t.markers())?;
-    writeln!(out, "reprojection error: RMS {rms:.6} px, max {max:.6} px over {} marker-frames", seen.len())?;
-    writeln!(out, "left missing: {} seen by fewer than 2 cameras, {} with parallel rays", rec.too_few_views, rec.degenerate)
+    writeln!(
+        out,
+        "reconstructed {} frames × {} markers from {cameras} cameras",
+        t.frames(),
+        t.markers()
+    )?;
+    writeln!(
+        out,
+        "reprojection error: RMS {rms:.6} px, max {max:.6} px over {} marker-frames",
+        seen.len()
+    )?;
+    writeln!(
+        out,
+        "left missing: {} seen by fewer than 2 cameras, {} with parallel rays",
+        rec.too_few_views, rec.degenerate
+    )
 }

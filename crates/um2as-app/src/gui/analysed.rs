@@ -23,8 +23,14 @@ impl Analysed {
         let envelopes = (0..table.columns.len())
             .map(|j| [0, 1, 2].map(|r| Envelope::new(n, |f| degrees(&table, f, j, r))))
             .collect();
-        let flags = (0..table.columns.len()).map(|j| FlagRuns::new(&table, j)).collect();
-        Self { table, envelopes, flags }
+        let flags = (0..table.columns.len())
+            .map(|j| FlagRuns::new(&table, j))
+            .collect();
+        Self {
+            table,
+            envelopes,
+            flags,
+        }
     }
 }
 

@@ -25,7 +25,10 @@ pub(super) struct Rects {
 
 impl Default for Rects {
     fn default() -> Self {
-        Self { plot: egui::Rect::NOTHING, view: egui::Rect::NOTHING }
+        Self {
+            plot: egui::Rect::NOTHING,
+            view: egui::Rect::NOTHING,
+        }
     }
 }
 
@@ -176,7 +179,8 @@ impl App {
             && !background
             && let Err(e) = analyse_now(&mut session)
         {
-            self.status.set(Tone::Error, format!("Calculate failed: {e}"));
+            self.status
+                .set(Tone::Error, format!("Calculate failed: {e}"));
         }
         self.session = Some(session);
         if ready && background {
@@ -193,18 +197,27 @@ impl App {
         }
         let Some(s) = &self.session else { return };
         let Some(model) = &s.model else { return };
-        let job = Job::spawn(Arc::clone(&s.trial), Arc::clone(model), s.choice.selection(), self.ctx.clone());
+        let job = Job::spawn(
+            Arc::clone(&s.trial),
+            Arc::clone(model),
+            s.choice.selection(),
+            self.ctx.clone(),
+        );
         self.job = Some(job);
     }
 
     fn poll(&mut self, ctx: &egui::Context) {
         if let Some(done) = self.exports.poll(ctx) {
             match done {
-                Ok(path) => self.status.set(Tone::Info, format!("Exported {}", path.display())),
+                Ok(path) => self
+                    .status
+                    .set(Tone::Info, format!("Exported {}", path.display())),
                 Err(e) => self.status.set(Tone::Error, format!("Export failed: {e}")),
             }
         }
-        let Some(result) = self.job.as_ref().and_then(Job::poll) else { return };
+        let Some(result) = self.job.as_ref().and_then(Job::poll) else {
+            return;
+        };
         let job = self.job.take();
         let Some(s) = &mut self.session else { return };
         let current = match (&job, &s.model) {
@@ -216,11 +229,17 @@ impl App {
         }
         match result {
             Ok(a) => {
-                let text = format!("Calculated {} joints over {} frames", a.table.columns.len(), a.table.frames());
+                let text = format!(
+                    "Calculated {} joints over {} frames",
+                    a.table.columns.len(),
+                    a.table.frames()
+                );
                 s.analysed = Some(Arc::new(a));
                 self.status.set(Tone::Info, text);
             }
-            Err(e) => self.status.set(Tone::Error, format!("Calculate failed: {e}")),
+            Err(e) => self
+                .status
+                .set(Tone::Error, format!("Calculate failed: {e}")),
         }
     }
 }
@@ -243,8 +262,11 @@ pub fn demo_session() -> Session {
 
 /// Analyses `session`'s choice on this thread.
 fn analyse_now(session: &mut Session) -> Result<(), String> {
-    let Some(model) = &session.model else { return Err("no model".into()) };
-    let table = analyse(&session.trial, model, &session.choice.selection()).map_err(|e| e.to_string())?;
+    let Some(model) = &session.model else {
+        return Err("no model".into());
+    };
+    let table =
+        analyse(&session.trial, model, &session.choice.selection()).map_err(|e| e.to_string())?;
     session.analysed = Some(Arc::new(Analysed::new(table)));
     Ok(())
 }
@@ -252,6 +274,10 @@ fn analyse_now(session: &mut Session) -> Result<(), String> {
 fn dropped_files(ctx: &egui::Context) -> Vec<Command> {
     ctx.input(|i| {
         let paths = i.raw.dropped_files.iter().map(|f| f.path().to_owned());
-        paths.filter(|p| !p.as_os_str().is_empty()).take(1).map(Command::Open).collect()
+        paths
+            .filter(|p| !p.as_os_str().is_empty())
+            .take(1)
+            .map(Command::Open)
+            .collect()
     })
 }

@@ -22,7 +22,10 @@ impl App {
                 self.set_title();
             }
             Command::AskPath(purpose) => {
-                self.path_dialog = Some(PathDialog { purpose, text: self.default_path(purpose) });
+                self.path_dialog = Some(PathDialog {
+                    purpose,
+                    text: self.default_path(purpose),
+                });
             }
             Command::ShowJoints(open) => self.joints_open = open,
             Command::SaveAngles { path, format } => self.save_angles(&path, format),
@@ -48,9 +51,13 @@ impl App {
             Command::SetLooping(on) => self.settings.playback.looping = on,
             Command::PlotJoint { id, on } => {
                 let analysed = self.session.as_ref().and_then(|s| s.analysed.clone());
-                self.settings.plot.set_joint(analysed.as_ref().map(|a| &a.table), &id, on);
+                self.settings
+                    .plot
+                    .set_joint(analysed.as_ref().map(|a| &a.table), &id, on);
             }
-            Command::PlotRotation { rotation, on } => self.settings.plot.rotations[rotation % 3] = on,
+            Command::PlotRotation { rotation, on } => {
+                self.settings.plot.rotations[rotation % 3] = on
+            }
             Command::SetXAxis(axis) => self.settings.plot.x_axis = axis,
             Command::PlotFlags(on) => self.settings.plot.flags = on,
             Command::ClearPlot => self.settings.plot.clear(),
@@ -67,17 +74,27 @@ impl App {
                     let fit = ModelFit::of(&model, &s.trial);
                     s.set_model(model);
                     self.job = None;
-                    let note = if fit.missing.is_empty() { String::new() } else { format!("; {}", fit.describe(6)) };
+                    let note = if fit.missing.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; {}", fit.describe(6))
+                    };
                     self.status.set(Tone::Info, format!("Model {name}{note}"));
                 }
-                None => self.status.set(Tone::Error, format!("There is no built-in model '{name}'")),
+                None => self
+                    .status
+                    .set(Tone::Error, format!("There is no built-in model '{name}'")),
             },
             Command::SetJoint { joint, on } => {
                 if let Some(p) = s.choice.joints.get_mut(joint) {
                     p.on = on;
                 }
             }
-            Command::SetRotation { joint, rotation, on } => {
+            Command::SetRotation {
+                joint,
+                rotation,
+                on,
+            } => {
                 if let Some(p) = s.choice.joints.get_mut(joint) {
                     let mut dofs = p.dofs.to_array();
                     dofs[rotation % 3] = on;
@@ -103,7 +120,10 @@ impl App {
                     text = format!("{text}; no built-in model fits: {}", fits.join("; "));
                 }
                 if let Some(w) = loaded.warnings.first() {
-                    text = format!("{text}; {} reader warning(s), first: {w}", loaded.warnings.len());
+                    text = format!(
+                        "{text}; {} reader warning(s), first: {w}",
+                        loaded.warnings.len()
+                    );
                 }
                 self.install(session, true);
                 self.settings.recent.add(path);
@@ -111,34 +131,52 @@ impl App {
                 self.set_title();
             }
             Err(e) => {
-                let kept = if self.session.is_some() { " (the open trial is kept)" } else { "" };
-                self.status.set(Tone::Error, format!("Could not open the file: {e}{kept}"));
+                let kept = if self.session.is_some() {
+                    " (the open trial is kept)"
+                } else {
+                    ""
+                };
+                self.status
+                    .set(Tone::Error, format!("Could not open the file: {e}{kept}"));
             }
         }
     }
 
     fn set_title(&self) {
         if let (Some(ctx), Some(s)) = (&self.ctx, &self.session) {
-            ctx.send_viewport_cmd(egui::ViewportCommand::Title(format!("um2as — {}", s.name())));
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(format!(
+                "um2as — {}",
+                s.name()
+            )));
         }
     }
 
     fn inputs(&self) -> Vec<PathBuf> {
-        self.session.as_ref().and_then(Session::path).map(Path::to_owned).into_iter().collect()
+        self.session
+            .as_ref()
+            .and_then(Session::path)
+            .map(Path::to_owned)
+            .into_iter()
+            .collect()
     }
 
     fn save_angles(&mut self, path: &Path, format: AngleFormat) {
         let Some(s) = &self.session else { return };
         let Some(a) = &s.analysed else {
-            self.status.set(Tone::Warning, "Nothing to save: Calculate first");
+            self.status
+                .set(Tone::Warning, "Nothing to save: Calculate first");
             return;
         };
         let inputs = self.inputs();
         let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         let first = s.trial.first_frame();
         let name = files::storage_name(path);
-        match files::write_atomically(path, &inputs, |w| files::write_angles(&a.table, first, format, &name, w)) {
-            Ok(()) => self.status.set(Tone::Info, format!("Saved {}", path.display())),
+        match files::write_atomically(path, &inputs, |w| {
+            files::write_angles(&a.table, first, format, &name, w)
+        }) {
+            Ok(()) => self
+                .status
+                .set(Tone::Info, format!("Saved {}", path.display())),
             Err(e) => self.status.set(Tone::Error, format!("Could not save: {e}")),
         }
     }
@@ -148,7 +186,10 @@ impl App {
             ExportRegion::Plot => self.rects.plot,
             ExportRegion::View => self.rects.view,
         };
-        let ppp = self.ctx.as_ref().map_or(1.0, egui::Context::pixels_per_point);
+        let ppp = self
+            .ctx
+            .as_ref()
+            .map_or(1.0, egui::Context::pixels_per_point);
         let inputs = self.inputs();
         self.exports.request(path, rect, ppp, inputs);
     }
@@ -156,7 +197,9 @@ impl App {
     /// A starting path for the dialog: beside the open trial, named after it.
     fn default_path(&self, purpose: PathPurpose) -> String {
         let trial = self.session.as_ref().and_then(Session::path);
-        let stem = trial.and_then(Path::file_stem).map_or_else(|| "demo".into(), |s| s.to_string_lossy().into_owned());
+        let stem = trial
+            .and_then(Path::file_stem)
+            .map_or_else(|| "demo".into(), |s| s.to_string_lossy().into_owned());
         let dir = match (purpose, trial) {
             (PathPurpose::Open, _) => self.settings.recent.iter().next().and_then(Path::parent),
             (_, Some(t)) => t.parent(),

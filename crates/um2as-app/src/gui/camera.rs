@@ -24,7 +24,12 @@ pub struct OrbitCamera {
 
 impl Default for OrbitCamera {
     fn default() -> Self {
-        Self { yaw: 0.9, pitch: 0.25, zoom: 1.0, pan: [0.0, 0.0] }
+        Self {
+            yaw: 0.9,
+            pitch: 0.25,
+            zoom: 1.0,
+            pan: [0.0, 0.0],
+        }
     }
 }
 
@@ -65,7 +70,10 @@ impl OrbitCamera {
         let near = distance * 0.05;
         let view = look_at_mat4(eye, target, Vec3::Y);
         let proj = opengl::perspective(FOV_Y, aspect, near, distance * 10.0 + size);
-        Projection { clip_from_lab: proj * view, rect }
+        Projection {
+            clip_from_lab: proj * view,
+            rect,
+        }
     }
 }
 
@@ -115,7 +123,10 @@ impl Anatomical {
         let half_w = half_h * rect.width().max(1.0) / rect.height().max(1.0);
         let view = look_at_mat4(eye, target, up);
         let proj = opengl::orthographic(-half_w, half_w, -half_h, half_h, 0.0, 4.0 * size);
-        Projection { clip_from_lab: proj * view, rect }
+        Projection {
+            clip_from_lab: proj * view,
+            rect,
+        }
     }
 }
 
@@ -135,6 +146,9 @@ impl Projection {
         }
         let ndc = clip.xy() / clip.w;
         let c = self.rect.center();
-        Some(pos2(c.x + ndc.x * self.rect.width() / 2.0, c.y - ndc.y * self.rect.height() / 2.0))
+        Some(pos2(
+            c.x + ndc.x * self.rect.width() / 2.0,
+            c.y - ndc.y * self.rect.height() / 2.0,
+        ))
     }
 }

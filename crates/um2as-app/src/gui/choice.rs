@@ -29,14 +29,33 @@ pub struct JointChoice {
 impl JointChoice {
     /// Every joint of `model` with its default rotations, every frame.
     pub fn all(model: &BodyModel) -> Self {
-        let joints = model.joints.iter().map(|j| JointPick { id: j.id.clone(), on: true, dofs: j.dofs }).collect();
-        Self { joints, frames: None }
+        let joints = model
+            .joints
+            .iter()
+            .map(|j| JointPick {
+                id: j.id.clone(),
+                on: true,
+                dofs: j.dofs,
+            })
+            .collect();
+        Self {
+            joints,
+            frames: None,
+        }
     }
 
     /// The chosen joints, as the core's [`Selection`].
     pub fn selection(&self) -> Selection {
-        let joints = self.joints.iter().filter(|p| p.on).map(|p| (p.id.clone(), p.dofs)).collect();
-        Selection { joints, frames: self.frames.clone() }
+        let joints = self
+            .joints
+            .iter()
+            .filter(|p| p.on)
+            .map(|p| (p.id.clone(), p.dofs))
+            .collect();
+        Selection {
+            joints,
+            frames: self.frames.clone(),
+        }
     }
 
     /// The chosen joints.

@@ -34,7 +34,10 @@ impl Envelope {
         }
         let mut levels = vec![first];
         while let Some(last) = levels.last().filter(|l| l.len() > 1) {
-            let next = last.chunks(2).map(|c| c.iter().copied().fold([f32::NAN; 2], merge)).collect();
+            let next = last
+                .chunks(2)
+                .map(|c| c.iter().copied().fold([f32::NAN; 2], merge))
+                .collect();
             levels.push(next);
         }
         Self { len, levels }
@@ -57,19 +60,27 @@ impl Envelope {
         let range = range.start.min(self.len)..range.end.min(self.len);
         let n = range.len();
         if n < 4 * BASE {
-            return range.map(|i| sample(i) as f32).fold([f32::NAN; 2], |a, v| merge(a, [v, v]));
+            return range
+                .map(|i| sample(i) as f32)
+                .fold([f32::NAN; 2], |a, v| merge(a, [v, v]));
         }
         // The largest level whose blocks fit four times in the range.
         let k = ((n / (4 * BASE)).ilog2() as usize).min(self.levels.len() - 1);
         let block = BASE << k;
         let level = &self.levels[k];
-        (range.start / block..=(range.end - 1) / block).fold([f32::NAN; 2], |a, b| merge(a, level[b]))
+        (range.start / block..=(range.end - 1) / block)
+            .fold([f32::NAN; 2], |a, b| merge(a, level[b]))
     }
 
     /// The points to draw for samples `range` at `columns` pixel columns: every sample when
     /// there are few, else per column its min and max, at the column's first sample. Points
     /// are `(sample index, value)`; a NaN value breaks the line.
-    pub fn points(&self, range: Range<usize>, columns: usize, sample: &impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
+    pub fn points(
+        &self,
+        range: Range<usize>,
+        columns: usize,
+        sample: &impl Fn(usize) -> f64,
+    ) -> Vec<[f64; 2]> {
         let range = range.start.min(self.len)..range.end.min(self.len);
         let columns = columns.max(1);
         if range.len() <= 2 * columns {

@@ -28,14 +28,30 @@ pub struct Exports {
 impl Default for Exports {
     fn default() -> Self {
         let (tx, rx) = channel();
-        Self { tx, rx, pending: None }
+        Self {
+            tx,
+            rx,
+            pending: None,
+        }
     }
 }
 
 impl Exports {
     /// Will write `rect` (points) of the window to `path`, never over one of `inputs`.
-    pub fn request(&mut self, path: PathBuf, rect: Rect, pixels_per_point: f32, inputs: Vec<PathBuf>) {
-        self.pending = Some(Pending { path, rect, pixels_per_point, inputs, requested: false });
+    pub fn request(
+        &mut self,
+        path: PathBuf,
+        rect: Rect,
+        pixels_per_point: f32,
+        inputs: Vec<PathBuf>,
+    ) {
+        self.pending = Some(Pending {
+            path,
+            rect,
+            pixels_per_point,
+            inputs,
+            requested: false,
+        });
     }
 
     /// True while an export waits for its screenshot.
@@ -50,10 +66,12 @@ impl Exports {
         if !pending.requested {
             pending.requested = true;
             let (tx, repaint) = (self.tx.clone(), ctx.clone());
-            ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |image| {
-                let _ = tx.send(image);
-                repaint.request_repaint();
-            })));
+            ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(
+                egui::ScreenshotCallback::new(move |image| {
+                    let _ = tx.send(image);
+                    repaint.request_repaint();
+                }),
+            ));
             return None;
         }
         let image = self.rx.try_recv().ok()?;
@@ -67,12 +85,24 @@ impl Exports {
 ///
 /// # Errors
 /// A message naming the file when the region is empty or writing fails.
-pub fn write_png(image: &ColorImage, rect: Rect, pixels_per_point: f32, path: &Path, inputs: &[&Path]) -> Result<(), String> {
+pub fn write_png(
+    image: &ColorImage,
+    rect: Rect,
+    pixels_per_point: f32,
+    path: &Path,
+    inputs: &[&Path],
+) -> Result<(), String> {
     let ppp = pixels_per_point.max(f32::EPSILON);
-    let whole = Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(image.width() as f32, image.height() as f32) / ppp);
+    let whole = Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(image.width() as f32, image.height() as f32) / ppp,
+    );
     let rect = rect.intersect(whole);
     if !(rect.width() >= 1.0 && rect.height() >= 1.0) {
-        return Err(format!("{}: nothing to export (the panel is not on screen)", path.display()));
+        return Err(format!(
+            "{}: nothing to export (the panel is not on screen)",
+            path.display()
+        ));
     }
     let crop = image.region(&rect, Some(ppp));
     let (w, h) = (crop.width() as u32, crop.height() as u32);

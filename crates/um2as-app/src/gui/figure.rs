@@ -112,7 +112,11 @@ impl Figure {
         for seg in model.map_or(&[][..], |m| &m.segments) {
             if let Ok(frame) = seg.frame.resolve(|l| trial.index_of(l)) {
                 let links = links(&frame);
-                parts.push(Part { side: Side::of(&seg.id), frame, links });
+                parts.push(Part {
+                    side: Side::of(&seg.id),
+                    frame,
+                    links,
+                });
                 ids.push(&seg.id);
             }
         }
@@ -124,7 +128,13 @@ impl Figure {
             .filter_map(|j| Some((part(&j.proximal)?, part(&j.distal)?)))
             .collect();
         let (size, middle, floor) = extent(trial);
-        Self { parts, joints, size, middle, floor }
+        Self {
+            parts,
+            joints,
+            size,
+            middle,
+            floor,
+        }
     }
 
     /// The subject's size (the largest extent of its markers in any one frame), lab units.
@@ -154,19 +164,35 @@ impl Figure {
             return scene;
         }
         let data = trial.frame(frame);
-        scene.markers = (0..trial.markers()).filter_map(|m| marker(data, m)).collect();
+        scene.markers = (0..trial.markers())
+            .filter_map(|m| marker(data, m))
+            .collect();
         scene.centre = mean_of(&scene.markers);
-        let poses: Vec<Option<Pose>> = self.parts.iter().map(|p| p.frame.build(data).ok()).collect();
+        let poses: Vec<Option<Pose>> = self
+            .parts
+            .iter()
+            .map(|p| p.frame.build(data).ok())
+            .collect();
         for part in &self.parts {
             for link in &part.links {
-                if let (Some(from), Some(to)) = (centroid(data, &link.from), centroid(data, &link.to)) {
-                    scene.lines.push(SceneLine { from, to, kind: LineKind::Segment(part.side) });
+                if let (Some(from), Some(to)) =
+                    (centroid(data, &link.from), centroid(data, &link.to))
+                {
+                    scene.lines.push(SceneLine {
+                        from,
+                        to,
+                        kind: LineKind::Segment(part.side),
+                    });
                 }
             }
         }
         for &(p, d) in &self.joints {
             if let (Some(a), Some(b)) = (&poses[p], &poses[d]) {
-                scene.lines.push(SceneLine { from: origin(a), to: origin(b), kind: LineKind::Joint });
+                scene.lines.push(SceneLine {
+                    from: origin(a),
+                    to: origin(b),
+                    kind: LineKind::Joint,
+                });
             }
         }
         if axes {
@@ -178,13 +204,23 @@ impl Figure {
 
 fn links(frame: &ResolvedFrame) -> Vec<Link> {
     match frame {
-        ResolvedFrame::Axes { primary, secondary, .. } => [primary, secondary]
+        ResolvedFrame::Axes {
+            primary, secondary, ..
+        } => [primary, secondary]
             .into_iter()
-            .map(|(_, from, to)| Link { from: from.clone(), to: to.clone() })
+            .map(|(_, from, to)| Link {
+                from: from.clone(),
+                to: to.clone(),
+            })
             .collect(),
         ResolvedFrame::Cluster { markers } => {
             let m: Vec<usize> = markers.iter().map(|(i, _)| *i).collect();
-            (0..m.len()).map(|k| Link { from: vec![m[k]], to: vec![m[(k + 1) % m.len()]] }).collect()
+            (0..m.len())
+                .map(|k| Link {
+                    from: vec![m[k]],
+                    to: vec![m[(k + 1) % m.len()]],
+                })
+                .collect()
         }
     }
 }
@@ -199,11 +235,18 @@ fn origin(pose: &Pose) -> Vec3 {
 
 fn scene_axes(pose: &Pose) -> SceneAxes {
     let r = &pose.rotation;
-    SceneAxes { origin: origin(pose), axes: [0, 1, 2].map(|c| vec3(r[(0, c)], r[(1, c)], r[(2, c)])) }
+    SceneAxes {
+        origin: origin(pose),
+        axes: [0, 1, 2].map(|c| vec3(r[(0, c)], r[(1, c)], r[(2, c)])),
+    }
 }
 
 fn marker(data: &[f64], m: usize) -> Option<Vec3> {
-    let p = Vec3::new(data[3 * m] as f32, data[3 * m + 1] as f32, data[3 * m + 2] as f32);
+    let p = Vec3::new(
+        data[3 * m] as f32,
+        data[3 * m + 1] as f32,
+        data[3 * m + 2] as f32,
+    );
     p.is_finite().then_some(p)
 }
 
@@ -221,7 +264,11 @@ fn mean_of(points: &[Vec3]) -> Option<Vec3> {
 /// over the trial.
 fn extent(trial: &Trial) -> (f32, Vec3, f32) {
     let step = (trial.frames() / SIZE_SAMPLES).max(1);
-    let (mut size, mut lo, mut hi) = (0.0f32, Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    let (mut size, mut lo, mut hi) = (
+        0.0f32,
+        Vec3::splat(f32::INFINITY),
+        Vec3::splat(f32::NEG_INFINITY),
+    );
     for f in (0..trial.frames()).step_by(step) {
         let data = trial.frame(f);
         let (mut a, mut b) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
@@ -235,6 +282,10 @@ fn extent(trial: &Trial) -> (f32, Vec3, f32) {
             hi = hi.max(b);
         }
     }
-    let (middle, floor) = if lo.is_finite() { ((lo + hi) / 2.0, lo.y) } else { (Vec3::ZERO, 0.0) };
+    let (middle, floor) = if lo.is_finite() {
+        ((lo + hi) / 2.0, lo.y)
+    } else {
+        (Vec3::ZERO, 0.0)
+    };
     (if size > 0.0 { size } else { 1.0 }, middle, floor)
 }

@@ -24,7 +24,12 @@ pub struct JointsView<'a> {
 pub const ROTATIONS: [&str; 3] = ["φ", "θ", "ψ"];
 
 /// Shows the dialog while `open`.
-pub fn joints_ui(ctx: &egui::Context, open: &mut bool, view: JointsView<'_>, out: &mut Vec<Command>) {
+pub fn joints_ui(
+    ctx: &egui::Context,
+    open: &mut bool,
+    view: JointsView<'_>,
+    out: &mut Vec<Command>,
+) {
     let mut close = false;
     egui::Window::new("Joints and frames").open(open).resizable(false).show(ctx, |ui| {
         model_ui(ui, view.model, out);
@@ -58,50 +63,60 @@ pub fn joints_ui(ctx: &egui::Context, open: &mut bool, view: JointsView<'_>, out
 
 fn model_ui(ui: &mut egui::Ui, model: Option<&BodyModel>, out: &mut Vec<Command>) {
     let current = model.map_or("none", |m| m.name.as_str());
-    egui::ComboBox::from_label("Model").selected_text(current).show_ui(ui, |ui| {
-        for name in builtin::NAMES {
-            if ui.selectable_label(current == name, name).clicked() && current != name {
-                out.push(Command::SetModel(name.to_owned()));
+    egui::ComboBox::from_label("Model")
+        .selected_text(current)
+        .show_ui(ui, |ui| {
+            for name in builtin::NAMES {
+                if ui.selectable_label(current == name, name).clicked() && current != name {
+                    out.push(Command::SetModel(name.to_owned()));
+                }
             }
-        }
-    });
+        });
 }
 
 fn table_ui(ui: &mut egui::Ui, model: &BodyModel, view: &JointsView<'_>, out: &mut Vec<Command>) {
-    egui::Grid::new("joint table").striped(true).num_columns(5).show(ui, |ui| {
-        ui.strong("Joint");
-        for r in ROTATIONS {
-            ui.strong(r);
-        }
-        ui.label("");
-        ui.end_row();
-        for (i, (joint, pick)) in model.joints.iter().zip(&view.choice.joints).enumerate() {
-            let mut on = pick.on;
-            if ui.checkbox(&mut on, &joint.name).changed() {
-                out.push(Command::SetJoint { joint: i, on });
-            }
-            let axes = joint.sequence.axes();
-            for (r, name) in ROTATIONS.iter().enumerate() {
-                let mut dof = pick.dofs.to_array()[r];
-                let hover = format!("{name} about {:?}: positive is {}", axes[r], joint.motions[r]);
-                let cb = ui
-                    .add_enabled(pick.on, egui::Checkbox::new(&mut dof, *name))
-                    .accessible_name(format!("{} {name}", joint.name))
-                    .on_hover_text(hover);
-                if cb.changed() {
-                    out.push(Command::SetRotation { joint: i, rotation: r, on: dof });
-                }
-            }
-            let missing = missing_markers(model, view.trial, &joint.id);
-            if missing.is_empty() {
-                ui.label("");
-            } else {
-                let text = format!("missing {}", missing.join(", "));
-                ui.colored_label(ui.visuals().warn_fg_color, "markers missing").on_hover_text(text);
-            }
+    egui::Grid::new("joint table")
+        .striped(true)
+        .num_columns(5)
+        .show(ui, |ui| {
+            ui.strong("Joint");
+            ui.strong("Rotations");
             ui.end_row();
-        }
-    });
+            for (i, (joint, pick)) in model.joints.iter().zip(&view.choice.joints).enumerate() {
+                let mut on = pick.on;
+                if ui.checkbox(&mut on, &joint.name).changed() {
+                    out.push(Command::SetJoint { joint: i, on });
+                }
+                let axes = joint.sequence.axes();
+                for (r, name) in ROTATIONS.iter().enumerate() {
+                    let mut dof = pick.dofs.to_array()[r];
+                    let hover = format!(
+                        "{name} about {:?}: positive is {}",
+                        axes[r], joint.motions[r]
+                    );
+                    let cb = ui
+                        .add_enabled(pick.on, egui::Checkbox::new(&mut dof, *name))
+                        .accessible_name(format!("{} {name}", joint.name))
+                        .on_hover_text(hover);
+                    if cb.changed() {
+                        out.push(Command::SetRotation {
+                            joint: i,
+                            rotation: r,
+                            on: dof,
+                        });
+                    }
+                }
+                let missing = missing_markers(model, view.trial, &joint.id);
+                if missing.is_empty() {
+                    ui.label("");
+                } else {
+                    let text = format!("missing {}", missing.join(", "));
+                    ui.colored_label(ui.visuals().warn_fg_color, "markers missing")
+                        .on_hover_text(text);
+                }
+                ui.end_row();
+            }
+        });
 }
 
 fn frames_ui(ui: &mut egui::Ui, choice: &JointChoice, trial: &Trial, out: &mut Vec<Command>) {
@@ -118,9 +133,13 @@ fn frames_ui(ui: &mut egui::Ui, choice: &JointChoice, trial: &Trial, out: &mut V
         let mut from = first + range.start as u64;
         let mut to = first + range.end.saturating_sub(1) as u64;
         let l = ui.label("From frame");
-        let a = ui.add(egui::DragValue::new(&mut from).range(first..=last)).labelled_by(l.id);
+        let a = ui
+            .add(egui::DragValue::new(&mut from).range(first..=last))
+            .labelled_by(l.id);
         let l = ui.label("to");
-        let b = ui.add(egui::DragValue::new(&mut to).range(first..=last)).labelled_by(l.id);
+        let b = ui
+            .add(egui::DragValue::new(&mut to).range(first..=last))
+            .labelled_by(l.id);
         if a.changed() || b.changed() {
             let start = (from - first) as usize;
             let end = (to.max(from) - first) as usize + 1;

@@ -11,7 +11,11 @@ pub fn keyboard_commands(ctx: &egui::Context) -> Vec<Command> {
     }
     let mut out = Vec::new();
     ctx.input_mut(|i| {
-        for (key, command) in [(Key::Space, Command::TogglePlay), (Key::ArrowLeft, Command::Step(-1)), (Key::ArrowRight, Command::Step(1))] {
+        for (key, command) in [
+            (Key::Space, Command::TogglePlay),
+            (Key::ArrowLeft, Command::Step(-1)),
+            (Key::ArrowRight, Command::Step(1)),
+        ] {
             let n = i.count_and_consume_key(Modifiers::NONE, key);
             out.extend(std::iter::repeat_n(command, n));
         }

@@ -13,41 +13,90 @@ use super::status::{StatusView, status_ui};
 use super::view_ui::{Framing, views_ui};
 use egui::{CentralPanel, Panel};
 
+/// While files are dragged over the window, says that dropping opens them.
+fn drop_hint_ui(ctx: &egui::Context) {
+    let Some(name) = ctx.input(|i| i.raw.hovered_files.first().and_then(|f| f.path.clone())) else {
+        return;
+    };
+    let painter = ctx.layer_painter(egui::LayerId::new(
+        egui::Order::Foreground,
+        egui::Id::unique("um2as drop hint"),
+    ));
+    let rect = ctx.content_rect();
+    painter.rect_filled(rect, 0.0, egui::Color32::from_black_alpha(170));
+    let text = format!("Drop to open {}", name.display());
+    painter.text(
+        rect.center(),
+        egui::Align2::CENTER_CENTER,
+        text,
+        egui::FontId::proportional(20.0),
+        egui::Color32::WHITE,
+    );
+}
+
 impl App {
     /// Draws every panel and dialog, pushing the user's actions to `out`.
     pub(super) fn main_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
         let menu = MenuView {
             recent: &self.settings.recent,
-            table: self.session.as_ref().and_then(|s| s.analysed.as_deref()).map(|a| &a.table),
+            table: self
+                .session
+                .as_ref()
+                .and_then(|s| s.analysed.as_deref())
+                .map(|a| &a.table),
             has_trial: self.session.is_some(),
-            model: self.session.as_ref().and_then(|s| s.model.as_deref()).map(|m| m.name.as_str()),
+            model: self
+                .session
+                .as_ref()
+                .and_then(|s| s.model.as_deref())
+                .map(|m| m.name.as_str()),
             busy: self.job.is_some(),
             plot: &self.settings.plot,
         };
         Panel::top("menu bar").show(ui, |ui| menu_ui(ui, &menu, &mut self.settings.view, out));
         let missing = readiness(self.session.as_ref());
-        let status = StatusView { missing: &missing, busy: self.job.is_some(), about: self.about() };
+        let status = StatusView {
+            missing: &missing,
+            busy: self.job.is_some(),
+            about: self.about(),
+        };
         Panel::bottom("status bar").show(ui, |ui| status_ui(ui, &self.status, &status));
         Panel::bottom("transport").show(ui, |ui| playback_ui(ui, &self.transport(), out));
         let width = ui.available_width();
-        Panel::right("plots").resizable(true).default_size(width * 0.42).min_size(220.0).show(ui, |ui| {
-            self.rects.plot = ui.max_rect();
-            self.plots_ui(ui, out);
-        });
+        Panel::right("plots")
+            .resizable(true)
+            .default_size(width * 0.42)
+            .min_size(220.0)
+            .show(ui, |ui| {
+                self.rects.plot = ui.max_rect();
+                self.plots_ui(ui, out);
+            });
         CentralPanel::default().show(ui, |ui| self.views_ui(ui));
         self.dialogs_ui(ui.ctx(), out);
+        drop_hint_ui(ui.ctx());
     }
 
     fn about(&self) -> String {
-        let Some(s) = &self.session else { return "no trial".into() };
+        let Some(s) = &self.session else {
+            return "no trial".into();
+        };
         let model = s.model.as_deref().map_or("no model", |m| m.name.as_str());
         let t = &s.trial;
-        format!("{} · {model} · {} markers · {} frames at {} Hz", s.name(), t.markers(), t.frames(), t.rate_hz())
+        format!(
+            "{} · {model} · {} markers · {} frames at {} Hz",
+            s.name(),
+            t.markers(),
+            t.frames(),
+            t.rate_hz()
+        )
     }
 
     fn transport(&self) -> TransportView {
         let frame = self.playback.frame();
-        let (number, time) = self.session.as_ref().map_or((0, 0.0), |s| (s.frame_number(frame), s.trial.time(frame)));
+        let (number, time) = self
+            .session
+            .as_ref()
+            .map_or((0, 0.0), |s| (s.frame_number(frame), s.trial.time(frame)));
         TransportView {
             frame,
             frames: self.playback.frames(),
@@ -92,14 +141,27 @@ impl App {
         };
         let view = &mut self.settings.view;
         let scene = s.figure.scene(&s.trial, self.playback.frame(), view.axes);
-        let target = if view.follow { scene.centre.unwrap_or(s.figure.middle()) } else { s.figure.middle() };
-        let framing = Framing { size: s.figure.size(), target, floor: s.figure.floor() };
+        let target = if view.follow {
+            scene.centre.unwrap_or(s.figure.middle())
+        } else {
+            s.figure.middle()
+        };
+        let framing = Framing {
+            size: s.figure.size(),
+            target,
+            floor: s.figure.floor(),
+        };
         self.rects.view = views_ui(ui, &scene, &framing, view);
     }
 
     fn dialogs_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
         if let (true, Some(s)) = (self.joints_open, &self.session) {
-            let view = JointsView { model: s.model.as_deref(), choice: &s.choice, trial: &s.trial, busy: self.job.is_some() };
+            let view = JointsView {
+                model: s.model.as_deref(),
+                choice: &s.choice,
+                trial: &s.trial,
+                busy: self.job.is_some(),
+            };
             joints_ui(ctx, &mut self.joints_open, view, out);
         }
         if let Some(dialog) = &mut self.path_dialog

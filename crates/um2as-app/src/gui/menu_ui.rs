@@ -28,9 +28,15 @@ pub struct MenuView<'a> {
 }
 
 /// Draws the menu bar; view options are edited in place (they change no data).
-pub fn menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, options: &mut ViewSettings, out: &mut Vec<Command>) {
+pub fn menu_ui(
+    ui: &mut egui::Ui,
+    view: &MenuView<'_>,
+    options: &mut ViewSettings,
+    out: &mut Vec<Command>,
+) {
     // Menus stay open while their checkboxes are ticked; action items close them.
-    let config = egui::containers::menu::MenuConfig::new().close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+    let config = egui::containers::menu::MenuConfig::new()
+        .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
     egui::MenuBar::new().config(config).ui(ui, |ui| {
         ui.menu_button("File", |ui| file_menu_ui(ui, view, out));
         ui.menu_button("Joints", |ui| joints_menu_ui(ui, view, out));
@@ -75,7 +81,9 @@ fn file_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) 
         out.push(Command::AskPath(PathPurpose::SaveAngles(AngleFormat::Csv)));
     }
     if item(ui, angles, "Save angle file (thesis)…") {
-        out.push(Command::AskPath(PathPurpose::SaveAngles(AngleFormat::Um2as)));
+        out.push(Command::AskPath(PathPurpose::SaveAngles(
+            AngleFormat::Um2as,
+        )));
     }
     if item(ui, angles, "Export plot as PNG…") {
         out.push(Command::AskPath(PathPurpose::Export(ExportRegion::Plot)));
@@ -120,19 +128,28 @@ fn plot_menu_ui(ui: &mut egui::Ui, view: &MenuView<'_>, out: &mut Vec<Command>) 
         return;
     };
     ui.label("Joints");
-    egui::ScrollArea::vertical().max_height(320.0).show(ui, |ui| {
-        for c in &table.columns {
-            let mut on = view.plot.shows(table, &c.id);
-            if ui.checkbox(&mut on, &c.name).changed() {
-                out.push(Command::PlotJoint { id: c.id.clone(), on });
+    egui::ScrollArea::vertical()
+        .max_height(320.0)
+        .show(ui, |ui| {
+            for c in &table.columns {
+                let mut on = view.plot.shows(table, &c.id);
+                if ui.checkbox(&mut on, &c.name).changed() {
+                    out.push(Command::PlotJoint {
+                        id: c.id.clone(),
+                        on,
+                    });
+                }
             }
-        }
-    });
+        });
     ui.separator();
     ui.horizontal(|ui| {
         for (r, name) in ROTATIONS.iter().enumerate() {
             let mut on = view.plot.rotations[r];
-            if ui.checkbox(&mut on, *name).accessible_name(format!("Plot {name}")).changed() {
+            if ui
+                .checkbox(&mut on, *name)
+                .accessible_name(format!("Plot {name}"))
+                .changed()
+            {
                 out.push(Command::PlotRotation { rotation: r, on });
             }
         }

@@ -83,5 +83,9 @@ pub fn run(path: Option<PathBuf>) -> eframe::Result<()> {
         renderer: eframe::Renderer::Glow,
         ..Default::default()
     };
-    eframe::run_native("um2as", options, Box::new(move |cc| Ok(Box::new(App::new(cc, path)))))
+    eframe::run_native(
+        "um2as",
+        options,
+        Box::new(move |cc| Ok(Box::new(App::new(cc, path)))),
+    )
 }

@@ -15,14 +15,27 @@ pub struct ModelFit {
 impl ModelFit {
     /// The fit of `model` to `trial`.
     pub fn of(model: &BodyModel, trial: &Trial) -> Self {
-        let missing = model.marker_labels().into_iter().filter(|l| trial.index_of(l).is_none()).collect();
-        Self { name: model.name.clone(), missing }
+        let missing = model
+            .marker_labels()
+            .into_iter()
+            .filter(|l| trial.index_of(l).is_none())
+            .collect();
+        Self {
+            name: model.name.clone(),
+            missing,
+        }
     }
 
     /// One line, e.g. `whole-body lacks 3 markers (a, b, c)`, naming at most `shown` markers.
     pub fn describe(&self, shown: usize) -> String {
         let n = self.missing.len();
-        let mut names = self.missing.iter().take(shown).cloned().collect::<Vec<_>>().join(", ");
+        let mut names = self
+            .missing
+            .iter()
+            .take(shown)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", ");
         if n > shown {
             names.push_str(", …");
         }
@@ -33,12 +46,19 @@ impl ModelFit {
 
 /// How every built-in model fits `trial`, in [`builtin::NAMES`] order.
 pub fn fits(trial: &Trial) -> Vec<ModelFit> {
-    builtin::NAMES.iter().filter_map(|n| builtin::by_name(n)).map(|m| ModelFit::of(&m, trial)).collect()
+    builtin::NAMES
+        .iter()
+        .filter_map(|n| builtin::by_name(n))
+        .map(|m| ModelFit::of(&m, trial))
+        .collect()
 }
 
 /// The first built-in model whose markers `trial` has, with the fits of all of them.
 pub fn pick(trial: &Trial) -> (Option<BodyModel>, Vec<ModelFit>) {
     let fits = fits(trial);
-    let model = fits.iter().find(|f| f.missing.is_empty()).and_then(|f| builtin::by_name(&f.name));
+    let model = fits
+        .iter()
+        .find(|f| f.missing.is_empty())
+        .and_then(|f| builtin::by_name(&f.name));
     (model, fits)
 }

@@ -56,7 +56,11 @@ pub struct PathDialog {
 }
 
 /// Shows the dialog; returns false once it is done (confirmed or cancelled).
-pub fn path_dialog_ui(ctx: &egui::Context, dialog: &mut PathDialog, out: &mut Vec<Command>) -> bool {
+pub fn path_dialog_ui(
+    ctx: &egui::Context,
+    dialog: &mut PathDialog,
+    out: &mut Vec<Command>,
+) -> bool {
     let mut keep = true;
     let mut open = true;
     egui::Window::new(dialog.purpose.title())
@@ -74,10 +78,16 @@ pub fn path_dialog_ui(ctx: &egui::Context, dialog: &mut PathDialog, out: &mut Ve
                 })
                 .inner;
             if dialog.purpose == PathPurpose::Open {
-                ui.weak(format!("Trials: {}. You can also drop a file on the window.", crate::files::TRIAL_EXTENSIONS));
+                ui.weak(format!(
+                    "Trials: {}. You can also drop a file on the window.",
+                    crate::files::TRIAL_EXTENSIONS
+                ));
             }
             ui.horizontal(|ui| {
-                let ok = ui.add_enabled(!dialog.text.trim().is_empty(), egui::Button::new(dialog.purpose.confirm()));
+                let ok = ui.add_enabled(
+                    !dialog.text.trim().is_empty(),
+                    egui::Button::new(dialog.purpose.confirm()),
+                );
                 if (ok.clicked() || entered) && !dialog.text.trim().is_empty() {
                     out.push(dialog.purpose.command(PathBuf::from(dialog.text.trim())));
                     keep = false;

@@ -15,7 +15,10 @@ pub struct PlaybackSettings {
 
 impl Default for PlaybackSettings {
     fn default() -> Self {
-        Self { speed: 1.0, looping: true }
+        Self {
+            speed: 1.0,
+            looping: true,
+        }
     }
 }
 
@@ -45,8 +48,17 @@ impl Default for Playback {
 impl Playback {
     /// Paused at the first frame of a trial of `frames` frames at `rate_hz`.
     pub fn new(frames: usize, rate_hz: f64) -> Self {
-        let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { 1.0 };
-        Self { frames, rate_hz, position: 0.0, playing: false }
+        let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 {
+            rate_hz
+        } else {
+            1.0
+        };
+        Self {
+            frames,
+            rate_hz,
+            position: 0.0,
+            playing: false,
+        }
     }
 
     /// The shown frame (0-based index into the trial).
@@ -83,7 +95,11 @@ impl Playback {
 
     /// Play when paused, pause when playing.
     pub fn toggle(&mut self) {
-        if self.playing { self.pause() } else { self.play() }
+        if self.playing {
+            self.pause()
+        } else {
+            self.play()
+        }
     }
 
     /// Pauses and moves `by` frames (negative: back), stopping at either end.
@@ -105,7 +121,9 @@ impl Playback {
             return false;
         }
         let before = self.frame();
-        let speed = settings.speed.clamp(PlaybackSettings::MIN_SPEED, PlaybackSettings::MAX_SPEED);
+        let speed = settings
+            .speed
+            .clamp(PlaybackSettings::MIN_SPEED, PlaybackSettings::MAX_SPEED);
         self.position += dt * self.rate_hz * speed;
         let end = self.frames as f64;
         if self.position >= end {

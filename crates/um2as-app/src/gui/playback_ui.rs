@@ -24,20 +24,39 @@ pub struct TransportView {
 pub fn playback_ui(ui: &mut egui::Ui, view: &TransportView, out: &mut Vec<Command>) {
     ui.add_enabled_ui(view.frames > 1, |ui| {
         ui.horizontal(|ui| {
-            if ui.button("|<").accessible_name("First frame").on_hover_text("First frame").clicked() {
+            if ui
+                .button("|<")
+                .accessible_name("First frame")
+                .on_hover_text("First frame")
+                .clicked()
+            {
                 out.push(Command::Pause);
                 out.push(Command::Seek(0));
             }
-            let back = ui.button("<").accessible_name("Step back").on_hover_text("Step back (left arrow)");
+            let back = ui
+                .button("<")
+                .accessible_name("Step back")
+                .on_hover_text("Step back (left arrow)");
             if back.clicked() {
                 out.push(Command::Step(-1));
             }
-            let (text, name) = if view.playing { ("Pause", "Pause") } else { ("Play", "Play") };
+            let (text, name) = if view.playing {
+                ("Pause", "Pause")
+            } else {
+                ("Play", "Play")
+            };
             let play = ui.add(egui::Button::new(text).min_size(egui::vec2(72.0, 0.0)));
-            if play.accessible_name(name).on_hover_text("Play or pause (space)").clicked() {
+            if play
+                .accessible_name(name)
+                .on_hover_text("Play or pause (space)")
+                .clicked()
+            {
                 out.push(Command::TogglePlay);
             }
-            let fwd = ui.button(">").accessible_name("Step forward").on_hover_text("Step forward (right arrow)");
+            let fwd = ui
+                .button(">")
+                .accessible_name("Step forward")
+                .on_hover_text("Step forward (right arrow)");
             if fwd.clicked() {
                 out.push(Command::Step(1));
             }
@@ -46,11 +65,14 @@ pub fn playback_ui(ui: &mut egui::Ui, view: &TransportView, out: &mut Vec<Comman
                 out.push(Command::SetLooping(looping));
             }
             let mut speed = view.settings.speed;
-            let slider = egui::Slider::new(&mut speed, PlaybackSettings::MIN_SPEED..=PlaybackSettings::MAX_SPEED)
-                .logarithmic(true)
-                .max_decimals(2)
-                .suffix("×")
-                .text("Speed");
+            let slider = egui::Slider::new(
+                &mut speed,
+                PlaybackSettings::MIN_SPEED..=PlaybackSettings::MAX_SPEED,
+            )
+            .logarithmic(true)
+            .max_decimals(2)
+            .suffix("×")
+            .text("Speed");
             if ui.add(slider).changed() {
                 out.push(Command::SetSpeed(speed));
             }
@@ -59,7 +81,9 @@ pub fn playback_ui(ui: &mut egui::Ui, view: &TransportView, out: &mut Vec<Comman
             let mut frame = view.frame;
             ui.spacing_mut().slider_width = (ui.available_width() - 60.0).max(60.0);
             let last = view.frames.saturating_sub(1);
-            let scrub = egui::Slider::new(&mut frame, 0..=last).show_value(false).text("Frame");
+            let scrub = egui::Slider::new(&mut frame, 0..=last)
+                .show_value(false)
+                .text("Frame");
             if ui.add(scrub).changed() {
                 out.push(Command::Seek(frame));
             }

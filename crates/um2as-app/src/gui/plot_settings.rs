@@ -30,7 +30,12 @@ pub struct PlotSettings {
 
 impl Default for PlotSettings {
     fn default() -> Self {
-        Self { joints: None, rotations: [true; 3], x_axis: XAxis::Frame, flags: true }
+        Self {
+            joints: None,
+            rotations: [true; 3],
+            x_axis: XAxis::Frame,
+            flags: true,
+        }
     }
 }
 
@@ -42,19 +47,27 @@ impl PlotSettings {
     pub fn columns(&self, table: &AngleTable) -> Vec<usize> {
         match &self.joints {
             None => (0..table.columns.len().min(Self::DEFAULT_JOINTS)).collect(),
-            Some(ids) => (0..table.columns.len()).filter(|&c| ids.contains(&table.columns[c].id)).collect(),
+            Some(ids) => (0..table.columns.len())
+                .filter(|&c| ids.contains(&table.columns[c].id))
+                .collect(),
         }
     }
 
     /// True when the joint `id` is plotted (given the table, for the default choice).
     pub fn shows(&self, table: &AngleTable, id: &str) -> bool {
-        self.columns(table).iter().any(|&c| table.columns[c].id == id)
+        self.columns(table)
+            .iter()
+            .any(|&c| table.columns[c].id == id)
     }
 
     /// Plots joint `id` or not; the first choice starts from the default joints of `table`.
     pub fn set_joint(&mut self, table: Option<&AngleTable>, id: &str, on: bool) {
         let ids = self.joints.get_or_insert_with(|| match table {
-            Some(t) => Self::default().columns(t).into_iter().map(|c| t.columns[c].id.clone()).collect(),
+            Some(t) => Self::default()
+                .columns(t)
+                .into_iter()
+                .map(|c| t.columns[c].id.clone())
+                .collect(),
             None => Vec::new(),
         });
         ids.retain(|i| i != id);

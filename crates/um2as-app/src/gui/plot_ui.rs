@@ -11,7 +11,7 @@ use super::flag_runs;
 use super::joints_ui::ROTATIONS;
 use super::plot_settings::{PlotSettings, XAxis};
 use egui::Color32;
-use egui_plot::{Corner, Legend, Line, Plot, PlotPoints, Span, VLine};
+use egui_plot::{Line, Plot, PlotPoints, Span, VLine};
 use std::ops::Range;
 
 /// A series drawn in the last frame (read-only, for tests and the status bar).
@@ -41,8 +41,11 @@ pub struct PlotView<'a> {
 }
 
 /// Colours of φ, θ, ψ.
-pub const COLOURS: [Color32; 3] =
-    [Color32::from_rgb(235, 100, 85), Color32::from_rgb(95, 185, 95), Color32::from_rgb(85, 145, 235)];
+pub const COLOURS: [Color32; 3] = [
+    Color32::from_rgb(235, 100, 85),
+    Color32::from_rgb(95, 185, 95),
+    Color32::from_rgb(85, 145, 235),
+];
 
 impl PlotView<'_> {
     fn rows(&self) -> usize {
@@ -82,21 +85,28 @@ impl PlotView<'_> {
 }
 
 /// Draws the plots; returns what was plotted.
-pub fn plot_ui(ui: &mut egui::Ui, view: &PlotView<'_>, out: &mut Vec<Command>) -> Vec<PlottedSeries> {
+pub fn plot_ui(
+    ui: &mut egui::Ui,
+    view: &PlotView<'_>,
+    out: &mut Vec<Command>,
+) -> Vec<PlottedSeries> {
     let columns = view.settings.columns(&view.analysed.table);
     if columns.is_empty() {
         ui.centered_and_justified(|ui| ui.weak("Nothing plotted: choose joints in the Plot menu."));
         return Vec::new();
     }
-    let each = ui.available_height() / columns.len() as f32 - 2.0 * ui.spacing().item_spacing.y - 20.0;
+    let each =
+        ui.available_height() / columns.len() as f32 - 2.0 * ui.spacing().item_spacing.y - 20.0;
     let height = each.max(110.0);
     let mut plotted = Vec::new();
-    egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
-        for (k, &c) in columns.iter().enumerate() {
-            let last = k + 1 == columns.len();
-            plotted.extend(joint_plot_ui(ui, view, c, height, last, out));
-        }
-    });
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            for (k, &c) in columns.iter().enumerate() {
+                let last = k + 1 == columns.len();
+                plotted.extend(joint_plot_ui(ui, view, c, height, last, out));
+            }
+        });
     plotted
 }
 
@@ -110,24 +120,27 @@ fn joint_plot_ui(
 ) -> Vec<PlottedSeries> {
     let table = &view.analysed.table;
     let col = &table.columns[c];
-    let rotations: Vec<usize> = (0..3).filter(|&r| view.settings.rotations[r] && col.dofs.to_array()[r]).collect();
+    let rotations: Vec<usize> = (0..3)
+        .filter(|&r| view.settings.rotations[r] && col.dofs.to_array()[r])
+        .collect();
     ui.horizontal(|ui| {
+        // The heading is the legend: each rotation in its line's colour.
         ui.strong(&col.name);
-        let motions: Vec<String> =
-            rotations.iter().map(|&r| format!("{} {}", ROTATIONS[r], col.motions[r])).collect();
-        ui.weak(format!("{} · positive: {}", col.sequence.name(), motions.join(", ")));
+        ui.weak(format!("{}, positive:", col.sequence.name()));
+        for &r in &rotations {
+            ui.colored_label(COLOURS[r], format!("{} {}", ROTATIONS[r], col.motions[r]));
+        }
     });
     let group = egui::Id::unique("um2as angle plots");
     let n = view.rows();
     let mut plot = Plot::new(("angles", &col.id))
         .height(height)
-        .legend(Legend::default().position(Corner::LeftTop))
         .allow_drag(false)
         .link_axis(group, [true, false])
         .link_cursor(group, [true, false])
         .include_x(view.x_of_row(0.0))
         .include_x(view.x_of_row(n.saturating_sub(1) as f64))
-        .y_axis_label("degrees");
+        .y_axis_label("deg");
     if last {
         plot = plot.x_axis_label(match view.settings.x_axis {
             XAxis::Frame => "frame",
@@ -136,7 +149,11 @@ fn joint_plot_ui(
     }
     let response = plot.show(ui, |pui| {
         let bounds = pui.plot_bounds();
-        let rows = if bounds.is_valid_x() { view.rows_between(bounds.min()[0], bounds.max()[0]) } else { 0..n };
+        let rows = if bounds.is_valid_x() {
+            view.rows_between(bounds.min()[0], bounds.max()[0])
+        } else {
+            0..n
+        };
         let width = pui.response().rect.width().max(1.0) as usize;
         let mut drawn = Vec::new();
         if view.settings.flags {
@@ -145,14 +162,33 @@ fn joint_plot_ui(
         for &r in &rotations {
             let sample = |i: usize| degrees(table, i, c, r);
             let points = view.analysed.envelopes[c][r].points(rows.clone(), width, &sample);
-            drawn.push(PlottedSeries { joint: col.id.clone(), rotation: r, points: points.len() });
-            let points: Vec<[f64; 2]> = points.into_iter().map(|[i, y]| [view.x_of_row(i), y]).collect();
+            drawn.push(PlottedSeries {
+                joint: col.id.clone(),
+                rotation: r,
+                points: points.len(),
+            });
+            let points: Vec<[f64; 2]> = points
+                .into_iter()
+                .map(|[i, y]| [view.x_of_row(i), y])
+                .collect();
             let name = format!("{} {}", ROTATIONS[r], col.motions[r]);
-            pui.line(Line::new(name, PlotPoints::new(points)).color(COLOURS[r]).width(1.5));
+            pui.line(
+                Line::new(name, PlotPoints::new(points))
+                    .color(COLOURS[r])
+                    .width(1.5),
+            );
         }
-        if let Some(row) = view.cursor.checked_sub(table.start_frame).filter(|&r| r < n) {
+        if let Some(row) = view
+            .cursor
+            .checked_sub(table.start_frame)
+            .filter(|&r| r < n)
+        {
             let x = view.x_of_row(row as f64);
-            pui.vline(VLine::new("", x).color(Color32::from_rgb(240, 200, 60)).width(1.5));
+            pui.vline(
+                VLine::new("", x)
+                    .color(Color32::from_rgb(240, 200, 60))
+                    .width(1.5),
+            );
         }
         drawn
     });
@@ -160,17 +196,31 @@ fn joint_plot_ui(
     if (r.clicked() || r.dragged_by(egui::PointerButton::Primary))
         && let Some(pos) = r.interact_pointer_pos()
     {
-        out.push(Command::Seek(view.trial_frame_at(response.transform.value_from_position(pos).x)));
+        out.push(Command::Seek(
+            view.trial_frame_at(response.transform.value_from_position(pos).x),
+        ));
     }
     response.inner
 }
 
-fn spans(pui: &mut egui_plot::PlotUi<'_>, view: &PlotView<'_>, c: usize, rows: Range<usize>, width: usize) {
+fn spans(
+    pui: &mut egui_plot::PlotUi<'_>,
+    view: &PlotView<'_>,
+    c: usize,
+    rows: Range<usize>,
+    width: usize,
+) {
     let runs = &view.analysed.flags[c];
     let gap = rows.len() / width.max(1);
     let kinds = [
-        (&runs.invalid, Color32::from_rgba_unmultiplied(150, 150, 150, 60)),
-        (&runs.near_lock, Color32::from_rgba_unmultiplied(255, 165, 0, 50)),
+        (
+            &runs.invalid,
+            Color32::from_rgba_unmultiplied(150, 150, 150, 60),
+        ),
+        (
+            &runs.near_lock,
+            Color32::from_rgba_unmultiplied(255, 165, 0, 50),
+        ),
     ];
     for (runs, colour) in kinds {
         for run in flag_runs::visible(runs, rows.clone(), gap) {

@@ -49,46 +49,72 @@ impl fmt::Display for Missing {
             Self::NoJointSelected => write!(f, "no joint selected"),
             Self::NoRotation { joint } => write!(f, "no rotation selected for {joint}"),
             Self::Rotations { joint, why } => write!(f, "{joint}: {why}"),
-            Self::Markers { joint, markers } => write!(f, "markers missing for {joint}: {}", markers.join(", ")),
-            Self::Frames { frames } => write!(f, "the frame range is not inside the trial's {frames} frames"),
+            Self::Markers { joint, markers } => {
+                write!(f, "markers missing for {joint}: {}", markers.join(", "))
+            }
+            Self::Frames { frames } => write!(
+                f,
+                "the frame range is not inside the trial's {frames} frames"
+            ),
         }
     }
 }
 
 /// Everything missing before Calculate can run on `session`; empty when it can.
 pub fn readiness(session: Option<&Session>) -> Vec<Missing> {
-    let Some(s) = session else { return vec![Missing::NoTrial] };
-    let Some(model) = &s.model else { return vec![Missing::NoModel] };
+    let Some(s) = session else {
+        return vec![Missing::NoTrial];
+    };
+    let Some(model) = &s.model else {
+        return vec![Missing::NoModel];
+    };
     let mut out = Vec::new();
     if s.choice.chosen().next().is_none() {
         out.push(Missing::NoJointSelected);
     }
     for pick in s.choice.chosen() {
-        let Some(joint) = model.joint(&pick.id) else { continue };
+        let Some(joint) = model.joint(&pick.id) else {
+            continue;
+        };
         let name = joint.name.clone();
         if pick.dofs.count() == 0 {
-            out.push(Missing::NoRotation { joint: name.clone() });
+            out.push(Missing::NoRotation {
+                joint: name.clone(),
+            });
         } else if let Err(e) = pick.dofs.validate(joint.sequence) {
-            out.push(Missing::Rotations { joint: name.clone(), why: e.to_string() });
+            out.push(Missing::Rotations {
+                joint: name.clone(),
+                why: e.to_string(),
+            });
         }
         let markers = missing_markers(model, &s.trial, &pick.id);
         if !markers.is_empty() {
-            out.push(Missing::Markers { joint: name, markers });
+            out.push(Missing::Markers {
+                joint: name,
+                markers,
+            });
         }
     }
     if let Some(r) = &s.choice.frames
         && (r.start >= r.end || r.end > s.trial.frames())
     {
-        out.push(Missing::Frames { frames: s.trial.frames() });
+        out.push(Missing::Frames {
+            frames: s.trial.frames(),
+        });
     }
     out
 }
 
 /// The markers that joint `id`'s two segments need and `trial` lacks.
 pub fn missing_markers(model: &BodyModel, trial: &Trial, id: &str) -> Vec<String> {
-    let Some(joint) = model.joint(id) else { return Vec::new() };
+    let Some(joint) = model.joint(id) else {
+        return Vec::new();
+    };
     let mut markers: Vec<String> = Vec::new();
-    for seg in [&joint.proximal, &joint.distal].into_iter().filter_map(|id| model.segment(id)) {
+    for seg in [&joint.proximal, &joint.distal]
+        .into_iter()
+        .filter_map(|id| model.segment(id))
+    {
         for l in seg.frame.labels() {
             if trial.index_of(l).is_none() && !markers.iter().any(|m| m == l) {
                 markers.push(l.to_owned());

@@ -80,7 +80,10 @@ impl Session {
     pub fn name(&self) -> String {
         match &self.source {
             Source::Demo => "demo".into(),
-            Source::File(p) => p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            Source::File(p) => p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            ),
             Source::Memory(name) => name.clone(),
         }
     }

@@ -27,7 +27,9 @@ impl Settings {
 
     /// The stored settings, or the defaults when there are none (or they do not parse).
     pub fn load(storage: Option<&dyn eframe::Storage>) -> Self {
-        storage.and_then(|s| eframe::get_value(s, Self::KEY)).unwrap_or_default()
+        storage
+            .and_then(|s| eframe::get_value(s, Self::KEY))
+            .unwrap_or_default()
     }
 
     /// Stores the settings.

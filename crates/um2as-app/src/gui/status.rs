@@ -54,7 +54,11 @@ pub fn needs_text(missing: &[Missing]) -> Option<String> {
         return None;
     }
     const SHOWN: usize = 2;
-    let mut parts: Vec<String> = missing.iter().take(SHOWN).map(ToString::to_string).collect();
+    let mut parts: Vec<String> = missing
+        .iter()
+        .take(SHOWN)
+        .map(ToString::to_string)
+        .collect();
     if missing.len() > SHOWN {
         parts.push(format!("and {} more (see Joints)", missing.len() - SHOWN));
     }

@@ -21,6 +21,12 @@ pub struct ViewSettings {
 
 impl Default for ViewSettings {
     fn default() -> Self {
-        Self { axes: false, markers: true, follow: true, panels: true, camera: OrbitCamera::default() }
+        Self {
+            axes: false,
+            markers: true,
+            follow: true,
+            panels: true,
+            camera: OrbitCamera::default(),
+        }
     }
 }

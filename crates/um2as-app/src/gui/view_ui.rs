@@ -19,8 +19,11 @@ pub struct Framing {
     pub floor: f32,
 }
 
-const AXIS_COLOURS: [Color32; 3] =
-    [Color32::from_rgb(230, 70, 70), Color32::from_rgb(70, 200, 70), Color32::from_rgb(80, 130, 250)];
+const AXIS_COLOURS: [Color32; 3] = [
+    Color32::from_rgb(230, 70, 70),
+    Color32::from_rgb(70, 200, 70),
+    Color32::from_rgb(80, 130, 250),
+];
 
 fn line_stroke(kind: LineKind) -> Stroke {
     match kind {
@@ -35,22 +38,43 @@ fn line_stroke(kind: LineKind) -> Stroke {
 /// they cover.
 pub fn views_ui(ui: &mut Ui, scene: &Scene, framing: &Framing, options: &mut ViewSettings) -> Rect {
     let all = ui.available_rect_before_wrap();
-    let panel_h = if options.panels { (all.height() * 0.32).clamp(110.0, 260.0) } else { 0.0 };
-    let gap = if options.panels { ui.spacing().item_spacing.y } else { 0.0 };
+    let panel_h = if options.panels {
+        (all.height() * 0.32).clamp(110.0, 260.0)
+    } else {
+        0.0
+    };
+    let gap = if options.panels {
+        ui.spacing().item_spacing.y
+    } else {
+        0.0
+    };
     let main = Rect::from_min_max(all.min, pos2(all.max.x, all.max.y - panel_h - gap));
     orbit_view_ui(ui, main, scene, framing, options);
     if options.panels {
         let w = (all.width() - 2.0 * gap) / 3.0;
         for (k, plane) in Anatomical::ALL.into_iter().enumerate() {
             let min = pos2(all.min.x + k as f32 * (w + gap), all.max.y - panel_h);
-            anatomical_ui(ui, Rect::from_min_size(min, vec2(w, panel_h)), plane, scene, framing, options);
+            anatomical_ui(
+                ui,
+                Rect::from_min_size(min, vec2(w, panel_h)),
+                plane,
+                scene,
+                framing,
+                options,
+            );
         }
     }
     ui.advance_cursor_after_rect(all);
     all
 }
 
-fn orbit_view_ui(ui: &mut Ui, rect: Rect, scene: &Scene, framing: &Framing, options: &mut ViewSettings) {
+fn orbit_view_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    scene: &Scene,
+    framing: &Framing,
+    options: &mut ViewSettings,
+) {
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "3-D view"));
     let camera = &mut options.camera;
@@ -77,10 +101,23 @@ fn orbit_view_ui(ui: &mut Ui, rect: Rect, scene: &Scene, framing: &Framing, opti
     paint_triad(&painter, &proj, rect, framing);
     let hint = "drag: orbit · right/shift-drag: pan · scroll: zoom · double-click: reset";
     let font = egui::FontId::proportional(11.0);
-    painter.text(rect.left_bottom() + vec2(6.0, -4.0), egui::Align2::LEFT_BOTTOM, hint, font, Color32::from_gray(130));
+    painter.text(
+        rect.left_bottom() + vec2(6.0, -4.0),
+        egui::Align2::LEFT_BOTTOM,
+        hint,
+        font,
+        Color32::from_gray(130),
+    );
 }
 
-fn anatomical_ui(ui: &mut Ui, rect: Rect, plane: Anatomical, scene: &Scene, framing: &Framing, options: &ViewSettings) {
+fn anatomical_ui(
+    ui: &mut Ui,
+    rect: Rect,
+    plane: Anatomical,
+    scene: &Scene,
+    framing: &Framing,
+    options: &ViewSettings,
+) {
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(30));
     let proj = plane.projection(rect, framing.target, framing.size);
@@ -92,17 +129,39 @@ fn anatomical_ui(ui: &mut Ui, rect: Rect, plane: Anatomical, scene: &Scene, fram
     paint_scene(&painter, &proj, scene, framing.size, options);
     let font = egui::FontId::proportional(12.0);
     let title = plane.name();
-    painter.text(rect.left_top() + vec2(6.0, 4.0), egui::Align2::LEFT_TOP, title, font.clone(), Color32::from_gray(200));
+    painter.text(
+        rect.left_top() + vec2(6.0, 4.0),
+        egui::Align2::LEFT_TOP,
+        title,
+        font.clone(),
+        Color32::from_gray(200),
+    );
     let small = egui::FontId::proportional(11.0);
     let from = plane.seen_from();
-    painter.text(rect.right_top() + vec2(-6.0, 4.0), egui::Align2::RIGHT_TOP, from, small, Color32::from_gray(130));
+    painter.text(
+        rect.right_top() + vec2(-6.0, 4.0),
+        egui::Align2::RIGHT_TOP,
+        from,
+        small,
+        Color32::from_gray(130),
+    );
 }
 
-fn paint_scene(painter: &egui::Painter, proj: &Projection, scene: &Scene, size: f32, options: &ViewSettings) {
+fn paint_scene(
+    painter: &egui::Painter,
+    proj: &Projection,
+    scene: &Scene,
+    size: f32,
+    options: &ViewSettings,
+) {
     let seg = |a: Vec3, b: Vec3| Some([proj.project(a)?, proj.project(b)?]);
     // Joint lines first, under the segments.
     for under in [true, false] {
-        for line in scene.lines.iter().filter(|l| (l.kind == LineKind::Joint) == under) {
+        for line in scene
+            .lines
+            .iter()
+            .filter(|l| (l.kind == LineKind::Joint) == under)
+        {
             if let Some(points) = seg(line.from, line.to) {
                 painter.line_segment(points, line_stroke(line.kind));
             }
@@ -125,13 +184,22 @@ fn paint_scene(painter: &egui::Painter, proj: &Projection, scene: &Scene, size: 
 
 fn paint_floor(painter: &egui::Painter, proj: &Projection, framing: &Framing) {
     let step = framing.size / 4.0;
-    let (cx, cz) = ((framing.target.x / step).round() * step, (framing.target.z / step).round() * step);
+    let (cx, cz) = (
+        (framing.target.x / step).round() * step,
+        (framing.target.z / step).round() * step,
+    );
     let stroke = Stroke::new(1.0, Color32::from_gray(55));
     for k in -6..=6 {
         let o = k as f32 * step;
         let lines = [
-            (Vec3::new(cx + o, framing.floor, cz - 6.0 * step), Vec3::new(cx + o, framing.floor, cz + 6.0 * step)),
-            (Vec3::new(cx - 6.0 * step, framing.floor, cz + o), Vec3::new(cx + 6.0 * step, framing.floor, cz + o)),
+            (
+                Vec3::new(cx + o, framing.floor, cz - 6.0 * step),
+                Vec3::new(cx + o, framing.floor, cz + 6.0 * step),
+            ),
+            (
+                Vec3::new(cx - 6.0 * step, framing.floor, cz + o),
+                Vec3::new(cx + 6.0 * step, framing.floor, cz + o),
+            ),
         ];
         for (a, b) in lines {
             if let (Some(a), Some(b)) = (proj.project(a), proj.project(b)) {
@@ -143,14 +211,32 @@ fn paint_floor(painter: &egui::Painter, proj: &Projection, framing: &Framing) {
 
 /// The lab axes in a corner: x anterior, y up, z right.
 fn paint_triad(painter: &egui::Painter, proj: &Projection, rect: Rect, framing: &Framing) {
-    let Some(o) = proj.project(framing.target) else { return };
+    let Some(o) = proj.project(framing.target) else {
+        return;
+    };
     let corner: Pos2 = rect.right_bottom() + vec2(-40.0, -40.0);
     let font = egui::FontId::proportional(11.0);
-    for ((axis, colour), name) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().zip(AXIS_COLOURS).zip(["x", "y", "z"]) {
-        let Some(p) = proj.project(framing.target + axis * framing.size * 0.1) else { continue };
+    for ((axis, colour), name) in [Vec3::X, Vec3::Y, Vec3::Z]
+        .into_iter()
+        .zip(AXIS_COLOURS)
+        .zip(["x", "y", "z"])
+    {
+        let Some(p) = proj.project(framing.target + axis * framing.size * 0.1) else {
+            continue;
+        };
         let d = p - o;
-        let d = if d.length() > 0.0 { d / d.length() * 26.0 } else { d };
+        let d = if d.length() > 0.0 {
+            d / d.length() * 26.0
+        } else {
+            d
+        };
         painter.line_segment([corner, corner + d], Stroke::new(2.0, colour));
-        painter.text(corner + d * 1.25, egui::Align2::CENTER_CENTER, name, font.clone(), colour);
+        painter.text(
+            corner + d * 1.25,
+            egui::Align2::CENTER_CENTER,
+            name,
+            font.clone(),
+            colour,
+        );
     }
 }

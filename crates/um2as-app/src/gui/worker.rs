@@ -22,24 +22,44 @@ pub struct Job {
 impl Job {
     /// Starts analysing `trial` with `model` and `selection`; `ctx` (when given) is asked to
     /// repaint when the result is ready.
-    pub fn spawn(trial: Arc<Trial>, model: Arc<BodyModel>, selection: Selection, ctx: Option<egui::Context>) -> Self {
+    pub fn spawn(
+        trial: Arc<Trial>,
+        model: Arc<BodyModel>,
+        selection: Selection,
+        ctx: Option<egui::Context>,
+    ) -> Self {
         let (tx, rx) = channel();
         let joints = selection.joints.len();
         let (t, m) = (Arc::clone(&trial), Arc::clone(&model));
         let work = move || {
-            let result = analyse(&t, &m, &selection).map(Analysed::new).map_err(|e| e.to_string());
+            let result = analyse(&t, &m, &selection)
+                .map(Analysed::new)
+                .map_err(|e| e.to_string());
             // The app may have dropped the job (Cancel, another trial): nobody to tell.
             let _ = tx.send(result);
             if let Some(ctx) = ctx {
                 ctx.request_repaint();
             }
         };
-        if let Err(e) = std::thread::Builder::new().name("um2as-calculate".into()).spawn(work) {
+        if let Err(e) = std::thread::Builder::new()
+            .name("um2as-calculate".into())
+            .spawn(work)
+        {
             let (tx, rx2) = channel();
             let _ = tx.send(Err(format!("could not start the calculation: {e}")));
-            return Self { rx: rx2, trial, model, joints };
+            return Self {
+                rx: rx2,
+                trial,
+                model,
+                joints,
+            };
         }
-        Self { rx, trial, model, joints }
+        Self {
+            rx,
+            trial,
+            model,
+            joints,
+        }
     }
 
     /// The result, once there is one.
@@ -47,7 +67,9 @@ impl Job {
         match self.rx.try_recv() {
             Ok(r) => Some(r),
             Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(Err("the calculation stopped unexpectedly".into())),
+            Err(TryRecvError::Disconnected) => {
+                Some(Err("the calculation stopped unexpectedly".into()))
+            }
         }
     }
 

@@ -22,7 +22,12 @@ impl Run {
     /// The one line on standard error, asserting there is exactly one.
     pub fn one_line_error(&self) -> &str {
         let lines: Vec<&str> = self.stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "expected one line on stderr, got: {}", self.stderr);
+        assert_eq!(
+            lines.len(),
+            1,
+            "expected one line on stderr, got: {}",
+            self.stderr
+        );
         lines[0]
     }
 }
@@ -77,7 +82,11 @@ pub fn write_trial(trial: &Trial, path: &Path) {
 /// Replaces field `field` (from 1, tab- or comma-separated) of line `line` (from 1).
 pub fn break_field(path: &Path, line: usize, field: usize, with: &str) {
     let text = std::fs::read_to_string(path).unwrap();
-    let sep = if text.lines().next().unwrap_or("").contains('\t') { '\t' } else { ',' };
+    let sep = if text.lines().next().unwrap_or("").contains('\t') {
+        '\t'
+    } else {
+        ','
+    };
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
     let mut fields: Vec<String> = lines[line - 1].split(sep).map(str::to_owned).collect();
     fields[field - 1] = with.to_owned();
@@ -87,14 +96,21 @@ pub fn break_field(path: &Path, line: usize, field: usize, with: &str) {
 
 /// The names of the files in a folder, sorted.
 pub fn names_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     v.sort();
     v
 }
 
 /// Asserts that an angle table equals the truth for the given joint ids, within `tol_deg`.
-pub fn assert_angles_match(table: &um2as_core::angle_table::AngleTable, motion: &Motion, ids: &[&str], tol_deg: f64) {
+pub fn assert_angles_match(
+    table: &um2as_core::angle_table::AngleTable,
+    motion: &Motion,
+    ids: &[&str],
+    tol_deg: f64,
+) {
     assert_eq!(table.frames(), motion.frames());
     for (k, id) in ids.iter().enumerate() {
         assert_eq!(table.columns[k].id, *id);
@@ -103,7 +119,12 @@ pub fn assert_angles_match(table: &um2as_core::angle_table::AngleTable, motion: 
             let got = table.angles(f, k).to_degrees();
             let want = motion.get(f, j).map(f64::to_degrees);
             for r in 0..3 {
-                assert!((got[r] - want[r]).abs() <= tol_deg, "{id} frame {f} rotation {r}: {} vs {}", got[r], want[r]);
+                assert!(
+                    (got[r] - want[r]).abs() <= tol_deg,
+                    "{id} frame {f} rotation {r}: {} vs {}",
+                    got[r],
+                    want[r]
+                );
             }
         }
     }

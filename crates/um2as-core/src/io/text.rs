@@ -267,9 +267,7 @@ impl<'a> Fields<'a> {
         let v = if i == s.len() || s[i] == sep {
             f64::NAN
         } else {
-            match short_decimal(&s[i..])
-                .map_or_else(|| fast_float2::parse_partial::<f64, _>(&s[i..]), Ok)
-            {
+            match fast_float2::parse_partial::<f64, _>(&s[i..]) {
                 // `NaN` (3 bytes) is missing; `+nan`, `-nan` and infinities are refused, as in
                 // `parse_number`.
                 Ok((v, n)) if v.is_finite() || (v.is_nan() && n == 3) => {

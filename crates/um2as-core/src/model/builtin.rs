@@ -5,6 +5,9 @@
 //!   thigh, calf, foot, forearm and hand), in digitising order.
 //! * [`upper_limb`]: the original UM²AS 7-marker upper-limb model (§2.3, eq. 2.19–2.21).
 //! * [`whole_body`]: both sides, 15 segments and 14 joints.
+//! * [`isb`]: an ISB-style set (Wu et al. 2002 hip, knee, ankle in Z-X-Y; Wu et al. 2005
+//!   shoulder in Y-X-Y), both sides, shipped as a marker-set TOML file: the format a lab uses
+//!   for its own set.
 //!
 //! Every joint uses the thesis's z-x′-y″ sequence. With the segment axes of the crate's
 //! Conventions (x anterior, y along the segment towards its proximal end, z = x × y to the
@@ -18,7 +21,7 @@ use crate::euler::{Axis, Sequence};
 use crate::frame::{AxisDefinition, FrameDefinition};
 
 /// The names of the built-in models, for menus and `--model`.
-pub const NAMES: [&str; 3] = ["thesis", "upper-limb", "whole-body"];
+pub const NAMES: [&str; 4] = ["thesis", "upper-limb", "whole-body", "isb"];
 
 /// A built-in model by name (see [`NAMES`]).
 pub fn by_name(name: &str) -> Option<BodyModel> {
@@ -26,6 +29,7 @@ pub fn by_name(name: &str) -> Option<BodyModel> {
         "thesis" => Some(thesis()),
         "upper-limb" => Some(upper_limb()),
         "whole-body" => Some(whole_body()),
+        "isb" => Some(isb()),
         _ => None,
     }
 }
@@ -394,4 +398,22 @@ pub fn upper_limb() -> BodyModel {
         segments,
         joints,
     }
+}
+
+/// The ISB-style set's marker-set file, as shipped.
+pub const ISB_TOML: &str = include_str!("sets/isb.toml");
+
+/// An ISB-style set, both sides: pelvis, thorax, femur, tibia, foot and humerus frames from
+/// anatomical landmarks; hip, knee and ankle joint coordinate systems as Z-X-Y Cardan angles
+/// (Wu et al. 2002: flexion, adduction, internal rotation; knee flexion positive), the shoulder
+/// as Y-X-Y (Wu et al. 2005: plane of elevation, elevation, axial rotation; elevation positive).
+/// It is read from [`ISB_TOML`], the same format as a lab's own marker-set file.
+///
+/// ```
+/// let m = um2as_core::model::builtin::isb();
+/// assert_eq!(m.joint("right_shoulder").unwrap().sequence, um2as_core::euler::Sequence::YXY);
+/// ```
+pub fn isb() -> BodyModel {
+    // The shipped file is checked by the tests; a parse failure cannot reach a release.
+    BodyModel::from_toml(ISB_TOML).unwrap_or_else(|e| panic!("the shipped ISB set is invalid: {e}"))
 }

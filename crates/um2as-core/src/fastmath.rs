@@ -1,0 +1,87 @@
+//! An `atan2` that the compiler can vectorise: Cephes' rational approximation of `atan` on
+//! [0, tan(π/8)] (Moshier 1989: degree 4/5, relative error ≈ 1e-17 there) after branch-free
+//! range reduction, so that a loop over a slice of angles compiles to SIMD code with no calls
+//! into libm. Accurate to a few units in the last place (≤ 1e-15 rad; tested against `f64::atan2`).
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+const P: [f64; 5] = [
+    -8.750_608_600_031_904e-1,
+    -1.615_753_718_733_365e1,
+    -7.500_855_792_314_705e1,
+    -1.228_866_684_490_136e2,
+    -6.485_021_904_942_025e1,
+];
+const Q: [f64; 5] = [
+    2.485_846_490_142_306e1,
+    1.650_270_098_316_988_5e2,
+    4.328_810_604_912_903e2,
+    4.853_903_996_359_137e2,
+    1.945_506_571_482_614e2,
+];
+const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
+
+/// `atan(t)` for `t` in [0, 1].
+#[inline(always)]
+fn atan01(t: f64) -> f64 {
+    let big = t > TAN_PI_8;
+    let x = if big { (t - 1.0) / (t + 1.0) } else { t };
+    let base = if big { FRAC_PI_4 } else { 0.0 };
+    let z = x * x;
+    let num = ((((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4]) * z;
+    let den = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    base + (x + x * num / den)
+}
+
+/// The angle of the point (x, y), in [−π, π], like `f64::atan2` (except that a negative zero
+/// `y` gives +π rather than −π); `(0, 0)` gives 0 and NaN gives NaN.
+///
+/// ```
+/// use um2as_core::fastmath::atan2;
+/// assert!((atan2(1.0, -1.0) - 0.75 * std::f64::consts::PI).abs() < 1e-15);
+/// ```
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    let t = if hi == 0.0 { 0.0 } else { lo / hi };
+    let mut r = atan01(t);
+    r = if ay > ax { FRAC_PI_2 - r } else { r };
+    r = if x < 0.0 { PI - r } else { r };
+    if y < 0.0 { -r } else { r }
+}
+
+/// `out[k] = atan2(y[k], x[k])` over slices of equal length (the shortest decides).
+pub fn atan2_slice(y: &[f64], x: &[f64], out: &mut [f64]) {
+    for ((o, y), x) in out.iter_mut().zip(y).zip(x) {
+        *o = atan2(*y, *x);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_std_atan2_to_a_few_ulp() {
+        let mut worst: f64 = 0.0;
+        let mut s = 0x1234_5678_9abc_def0u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..200_000 {
+            let scale = 10f64.powi((k % 13) - 6);
+            let (y, x) = (next() * scale, next());
+            worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
+        }
+        for (y, x) in [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0), (1.0, 1.0), (-1e-300, 1.0), (1.0, 1e-300)] {
+            worst = worst.max((atan2(y, x) - f64::atan2(y, x)).abs());
+        }
+        assert!(worst < 1e-15, "worst {worst:e}");
+        assert_eq!(atan2(0.0, 0.0), 0.0);
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+    }
+}
