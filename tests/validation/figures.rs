@@ -3,7 +3,8 @@
 
 use crate::noise_study::Study;
 use crate::plot::{Figure, PALETTE, Panel, Series};
-use crate::test8_paths::{Path, Run};
+use crate::test8_paths::Run;
+use plotters::chart::SeriesLabelPosition;
 
 /// The rotation names, in column order.
 pub const ROTATIONS: [&str; 3] = ["φ", "θ", "ψ"];
@@ -16,19 +17,21 @@ pub fn test8_joint(runs: &[Run], joint: usize) -> Figure {
         .map(|run| {
             let series = (0..3)
                 .map(|r| Series {
-                    label: format!("{} ({})", ROTATIONS[r], ["z", "x′", "y″"][r]),
+                    label: format!("{} (about {})", ROTATIONS[r], ["z", "x'", "y''"][r]),
                     points: run.series(joint, r),
                     colour: PALETTE[r],
                 })
                 .collect();
-            let note = if run.path == Path::NoisyCameras { "; frames near gimbal lock left out" } else { "" };
             Panel {
-                title: format!("{}{note}", run.path.label()),
+                title: run.path.plot_title(),
                 x_label: "frame".to_owned(),
                 y_label: "relative error (%)".to_owned(),
                 series,
                 log: false,
-                legend: true,
+                // Frames 1–36, with room on the right for the legend.
+                x_range: Some((0.0, 42.0)),
+                x_ticks: None,
+                legend: Some(SeriesLabelPosition::UpperRight),
             }
         })
         .collect();
@@ -36,7 +39,7 @@ pub fn test8_joint(runs: &[Run], joint: usize) -> Figure {
         title: format!("TEST8: {name} angles, relative error (eq. 4.10)"),
         panels,
         columns: 1,
-        size: (1100, 420 * runs.len() as u32 + 50),
+        size: (1000, 380 * runs.len() as u32 + 50),
     }
 }
 
@@ -59,7 +62,9 @@ pub fn noise(study: &Study) -> Figure {
                 })
                 .collect(),
             log: true,
-            legend: r == 0,
+            x_range: Some((study.levels[0] / 1.25, study.levels[study.levels.len() - 1] * 1.25)),
+            x_ticks: Some(study.levels.clone()),
+            legend: (r == 0).then_some(SeriesLabelPosition::UpperLeft),
         })
         .collect();
     Figure {

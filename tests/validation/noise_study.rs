@@ -15,7 +15,7 @@ use um2as_genmark::realism::{Realism, apply};
 use um2as_tests::{angles, film, markers, nearest_equivalent, rms_error_deg};
 
 /// Seeds per noise level.
-pub const SEEDS: u64 = 24;
+pub const SEEDS: u64 = 50;
 
 /// Sample rate of the gait motion, Hz; one gait cycle is simulated.
 const RATE_HZ: f64 = 100.0;

@@ -4,8 +4,11 @@
 
 use crate::atomic;
 use plotters::coord::Shift;
+use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ExtendedColorType, ImageEncoder};
 use std::error::Error;
 use std::path::Path;
 
@@ -34,8 +37,12 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Both axes logarithmic.
     pub log: bool,
-    /// Draw the legend in this panel.
-    pub legend: bool,
+    /// The x-axis extent; the data's, padded, when `None`.
+    pub x_range: Option<(f64, f64)>,
+    /// Where to label the x axis (log axes); 1, 2 and 5 per decade when `None`.
+    pub x_ticks: Option<Vec<f64>>,
+    /// Where to draw the legend in this panel, if at all.
+    pub legend: Option<SeriesLabelPosition>,
 }
 
 /// A titled grid of panels, filled row by row.
@@ -50,7 +57,7 @@ pub struct Figure {
     pub size: (u32, u32),
 }
 
-/// Six colours after the Tableau 10 palette, distinct in print and for most colour-blind readers.
+/// Eight colours after the Tableau 10 palette, distinct in print and for most colour-blind readers.
 pub const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
@@ -88,9 +95,9 @@ pub fn save(fig: &Figure, path: &Path) -> Result<(), Box<dyn Error>> {
         }
         root.present()?;
     }
-    let img = image::RgbImage::from_raw(w, h, buf).ok_or("pixel buffer of the wrong size")?;
     let mut png = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
+    let encoder = PngEncoder::new_with_quality(&mut png, CompressionType::Best, FilterType::Adaptive);
+    encoder.write_image(&buf, w, h, ExtendedColorType::Rgb8)?;
     atomic::write(path, &png)?;
     Ok(())
 }
@@ -118,18 +125,37 @@ fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
 
 fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result<(), Box<dyn Error>> {
     let (x0, x1, y0, y1) = bounds(p);
+    let (x0, x1) = p.x_range.unwrap_or((x0, x1));
     let mut b = ChartBuilder::on(area);
     b.caption(&p.title, (FONT, 22)).margin(14).x_label_area_size(48).y_label_area_size(86);
     if p.log {
-        let mut chart = b.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
-        lines(&mut chart, p)
+        let (x, y) = (log_axis(x0, x1, p.x_ticks.clone()), log_axis(y0, y1, None));
+        let mut chart = b.build_cartesian_2d(x, y)?;
+        lines(&mut chart, p, &|v| tick(v, None), &|v| tick(v, None))
     } else {
         let mut chart = b.build_cartesian_2d(x0..x1, y0..y1)?;
-        lines(&mut chart, p)
+        let (xs, ys) = (Some(x1 - x0), Some(y1 - y0));
+        lines(&mut chart, p, &|v| tick(v, xs), &|v| tick(v, ys))
     }
 }
 
-fn lines<'a, 'b: 'a, X, Y>(chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<X, Y>>, p: &Panel) -> Result<(), Box<dyn Error>>
+/// A log axis with labels at `ticks` (or 1, 2 and 5 per decade) and light lines at every
+/// integer multiple of a power of ten.
+fn log_axis(lo: f64, hi: f64, ticks: Option<Vec<f64>>) -> WithKeyPoints<LogCoord<f64>> {
+    let decades = lo.log10().floor() as i32..=hi.log10().ceil() as i32;
+    let at = |ms: &[u32]| -> Vec<f64> {
+        decades.clone().flat_map(|k| ms.iter().map(move |m| f64::from(*m) * 10f64.powi(k))).filter(|v| (lo..=hi).contains(v)).collect()
+    };
+    let bold = ticks.unwrap_or_else(|| at(&[1, 2, 5]));
+    (lo..hi).log_scale().with_key_points(bold).with_light_points(at(&[1, 2, 3, 4, 5, 6, 7, 8, 9]))
+}
+
+fn lines<'a, 'b: 'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<X, Y>>,
+    p: &Panel,
+    x_tick: &dyn Fn(f64) -> String,
+    y_tick: &dyn Fn(f64) -> String,
+) -> Result<(), Box<dyn Error>>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -138,8 +164,8 @@ where
         .configure_mesh()
         .x_desc(&p.x_label)
         .y_desc(&p.y_label)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| x_tick(*v))
+        .y_label_formatter(&|v| y_tick(*v))
         .label_style((FONT, 17))
         .axis_desc_style((FONT, 19))
         .light_line_style(RGBColor(235, 235, 235))
@@ -154,10 +180,10 @@ where
             }
         }
     }
-    if p.legend {
+    if let Some(at) = &p.legend {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(at.clone())
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT, 17))
@@ -166,16 +192,19 @@ where
     Ok(())
 }
 
-/// A tick label: plain decimals for ordinary magnitudes, scientific notation for tiny or huge.
-fn tick(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
+/// A tick label. On a linear axis of extent `span`, decimals follow the tick spacing (and a
+/// value within round-off of 0 is "0"); on a log axis (`None`) they follow the value. Tiny or
+/// huge numbers are in scientific notation.
+fn tick(v: f64, span: Option<f64>) -> String {
+    let scale = span.unwrap_or(v.abs());
+    if v == 0.0 || span.is_some_and(|s| v.abs() < 1e-9 * s) {
         return "0".to_owned();
     }
-    if !(1e-3..1e5).contains(&a) {
+    if !(1e-3..1e5).contains(&scale) {
         return format!("{v:.1e}");
     }
-    let decimals = (2 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let unit = if span.is_some() { scale / 10.0 } else { scale };
+    let decimals = (1 - unit.log10().floor() as i32).clamp(0, 6) as usize;
     let s = format!("{v:.decimals$}");
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_owned() } else { s }
 }

@@ -38,9 +38,14 @@ fn pct(v: f64) -> String {
     if v.abs() < 0.01 && v != 0.0 { format!("{v:.2e}") } else { format!("{v:+.3}") }
 }
 
-/// A number of degrees: scientific notation below 0.001.
+/// A number of degrees: scientific notation below 0.01.
 fn deg(v: f64) -> String {
-    if v.abs() < 1e-3 { format!("{v:.1e}") } else { format!("{v:.2}") }
+    if v.abs() < 1e-2 { format!("{v:.1e}") } else { format!("{v:.2}") }
+}
+
+/// A standard deviation in percent: no sign.
+fn sd_pct(v: f64) -> String {
+    if v < 0.01 { format!("{v:.2e}") } else { format!("{v:.3}") }
 }
 
 fn test8_section(runs: &[Run]) -> String {
@@ -66,7 +71,7 @@ fn test8_section(runs: &[Run]) -> String {
             pct(r.min),
             pct(r.max),
             pct(r.mean),
-            pct(r.sd),
+            sd_pct(r.sd),
             deg(run.max_abs_deg),
             r.n
         ));
@@ -88,14 +93,19 @@ fn test8_section(runs: &[Run]) -> String {
         noisy.map_or(0, |r| r.left_out),
     ));
     s.push_str(
-        "**Why percent then and 1e-12 % now.** The thesis's Borland C++ program computed in single \
-         precision (`float`, about 7 significant digits), and its §4.4 traces the errors to \
-         round-off compounded through the chain of rotations — largest for ψ, the last rotation \
-         generated and the one whose inverse depends on θ and cos θ — which the decomposition \
-         amplifies wherever cos θ is small. um2as computes in `f64` (about 16 digits) and \
-         decomposes each rotation exactly, tracking the solution branch frame to frame, so the same \
-         experiment is exact to double-precision round-off, as `tests/thesis_validation.rs` asserts \
-         (≤ 1e-9°; ≤ 1e-6° through exact cameras).\n\n",
+        "**Why percent then and 1e-12 % now.** The thesis traces its errors to round-off \
+         (§4.4): in its 1997 single-precision program, with the markers and angles passed \
+         between Gen_Mark and UM²AS as decimal text, each rounding is compounded through the \
+         chain of rotations — most for ψ, the last rotation generated and the one recovered \
+         from θ and cos θ, so amplified where cos θ is small — and eq. 4.10 then divides by true \
+         angles as small as 1°. um2as computes in `f64` (16 digits instead of 7), writes TDC \
+         files with every digit of an `f64`, and decomposes each rotation exactly with the \
+         solution branch tracked frame to frame, so the same experiment is exact to \
+         double-precision round-off, as `tests/thesis_validation.rs` asserts (≤ 1e-9° directly, \
+         ≤ 1e-6° through exact cameras).\n\n\
+         Which rounding could give percent-level errors? The same direct path with the markers or \
+         the angles rounded the way a 1997 program might have stored them (the thesis prints \
+         neither its number types nor its TDC layout):\n\n",
     );
     s
 }
@@ -104,9 +114,14 @@ fn precision_section(runs: &[Run]) -> String {
     let mut s = String::from("| precision | min (%) | max (%) | mean (%) | SD (%) | max abs. error (°) |\n|---|---:|---:|---:|---:|---:|\n");
     for run in runs {
         let r = Summary::of(run.all_rel());
-        s.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", run.path.label(), pct(r.min), pct(r.max), pct(r.mean), pct(r.sd), deg(run.max_abs_deg)));
+        s.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", run.path.label(), pct(r.min), pct(r.max), pct(r.mean), sd_pct(r.sd), deg(run.max_abs_deg)));
     }
-    s.push('\n');
+    s.push_str(
+        "\nSingle precision alone moves the result by only ~1e-3 %, and a 3-decimal angle file \
+         by ~0.05 % at the smallest angles; markers stored to 0.01 mm — 2 decimals in a text \
+         file — give relative errors of the thesis's order (SD and range within a factor of 3 to \
+         5), the largest at the frames near gimbal lock and at the smallest true angles.\n\n",
+    );
     s
 }
 

@@ -28,6 +28,8 @@ pub enum Path {
     SingleMarkers,
     /// Direct, with every marker coordinate rounded to 0.01 mm (a file with 2 decimals).
     TwoDecimalMarkers,
+    /// Direct, with the computed angles rounded to 0.001° (the thesis's angle file, Fig. 3.9).
+    ThreeDecimalAngles,
 }
 
 impl Path {
@@ -35,7 +37,7 @@ impl Path {
     pub const ALL: [Self; 3] = [Self::Direct, Self::ExactCameras, Self::NoisyCameras];
 
     /// The precision experiments, in the report's order.
-    pub const PRECISION: [Self; 2] = [Self::SingleMarkers, Self::TwoDecimalMarkers];
+    pub const PRECISION: [Self; 3] = [Self::SingleMarkers, Self::TwoDecimalMarkers, Self::ThreeDecimalAngles];
 
     /// How the report names the path.
     pub fn label(self) -> String {
@@ -45,6 +47,19 @@ impl Path {
             Self::NoisyCameras => format!("2 cameras, {NOISY_PX} px noise"),
             Self::SingleMarkers => "direct, markers rounded to single precision (`f32`)".to_owned(),
             Self::TwoDecimalMarkers => "direct, markers rounded to 0.01 mm".to_owned(),
+            Self::ThreeDecimalAngles => "direct, angles rounded to 0.001° (Fig. 3.9)".to_owned(),
+        }
+    }
+
+    /// A plot title (ASCII and Greek only: the plot font has no arrows).
+    pub fn plot_title(self) -> String {
+        match self {
+            Self::Direct => "direct: TEST8, Gen_Mark, TDC file, analysis".to_owned(),
+            Self::ExactCameras => "through 2 exact cameras: calibrate, triangulate, analyse".to_owned(),
+            Self::NoisyCameras => {
+                format!("through 2 cameras with {NOISY_PX} px noise (frames near gimbal lock left out)")
+            }
+            other => other.label(),
         }
     }
 }
@@ -59,8 +74,6 @@ pub struct Run {
     pub rel: Vec<[[f64; 3]; 8]>,
     /// Largest |computed − truth| over the values kept, degrees.
     pub max_abs_deg: f64,
-    /// Joint-frames flagged near gimbal lock (|θ| within 5° of 90°).
-    pub near_lock: usize,
     /// Joint-frames left out of the statistics (the near-lock ones on the noisy path only).
     pub left_out: usize,
     /// 3-D RMS error of the reconstructed markers, mm (camera paths).
@@ -73,7 +86,7 @@ pub fn run(path: Path) -> Run {
     let truth = test8::motion(50.0);
     let exact = markers(&model, &truth);
     let (trial, rms_3d_mm) = match path {
-        Path::Direct => (through_tdc(&exact), None),
+        Path::Direct | Path::ThreeDecimalAngles => (through_tdc(&exact), None),
         Path::ExactCameras => {
             let f = film(&exact, 2, 0.0, 1);
             (f.trial, Some(f.rms_3d_mm))
@@ -87,18 +100,20 @@ pub fn run(path: Path) -> Run {
     };
     let table = angles(&model, &trial, &truth);
     let leave_out_near_lock = path == Path::NoisyCameras;
-    let (mut rel, mut max_abs_deg, mut near_lock, mut left_out) = (Vec::new(), 0f64, 0, 0);
+    let (mut rel, mut max_abs_deg, mut left_out) = (Vec::new(), 0f64, 0);
     for f in 0..table.frames() {
         let mut row = [[f64::NAN; 3]; 8];
         for (c, col) in table.columns.iter().enumerate() {
             let want = truth.get(f, truth.column(&col.id).expect("TEST8 joint"));
             let flagged = table.flags(f, c).contains(Flags::NEAR_GIMBAL_LOCK);
-            near_lock += usize::from(flagged);
             if flagged && leave_out_near_lock {
                 left_out += 1;
                 continue;
             }
-            let got = nearest_equivalent(table.angles(f, c).to_array(), want, true);
+            let mut got = nearest_equivalent(table.angles(f, c).to_array(), want, true);
+            if path == Path::ThreeDecimalAngles {
+                got = got.map(|a| (a.to_degrees() * 1000.0).round().to_radians() / 1000.0);
+            }
             for r in 0..3 {
                 row[c][r] = (got[r] - want[r]) / want[r] * 100.0;
                 max_abs_deg = max_abs_deg.max((got[r] - want[r]).to_degrees().abs());
@@ -106,12 +121,12 @@ pub fn run(path: Path) -> Run {
         }
         rel.push(row);
     }
-    if !leave_out_near_lock {
+    if matches!(path, Path::Direct | Path::ExactCameras) {
         // Every value kept: the lead's helper must agree (no equivalent-set shift needed).
         max_abs_deg = max_abs_deg.max(max_error_deg(&table, &truth));
     }
     let joints = table.columns.iter().map(|c| c.name.clone()).collect();
-    Run { path, joints, rel, max_abs_deg, near_lock, left_out, rms_3d_mm }
+    Run { path, joints, rel, max_abs_deg, left_out, rms_3d_mm }
 }
 
 /// The trial with `round` applied to every coordinate.

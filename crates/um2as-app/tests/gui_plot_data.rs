@@ -5,12 +5,12 @@ use std::collections::HashMap;
 use um2as_app::gui::{App, Envelope, FlagRuns, PlotSettings, Session, Settings, Source, XAxis};
 use um2as_core::trial::Trial;
 
-/// A deterministic wiggly series with NaN gaps.
-fn series(n: usize) -> Vec<f64> {
+/// A deterministic wiggly series with a NaN gap of `gap` samples in every `7 × gap`.
+fn series(n: usize, gap: usize) -> Vec<f64> {
     (0..n)
         .map(|i| {
             let x = i as f64;
-            if (i / 1000) % 7 == 3 {
+            if (i / gap) % 7 == 3 {
                 f64::NAN
             } else {
                 (x * 0.013).sin() * 40.0 + (x * 0.31).cos() * 3.0
@@ -32,45 +32,33 @@ fn exact(v: &[f64]) -> [f32; 2] {
 
 #[test]
 fn envelope_min_max_covers_the_range_and_is_exact_for_short_ones() {
-    let v = series(100_000);
+    let v = series(100_000, 1000);
     let sample = |i: usize| v[i];
     let env = Envelope::new(v.len(), sample);
-    for (a, b) in [
-        (0, 5),
-        (17, 40),
-        (999, 1003),
-        (3000, 3999),
-        (12_345, 67_890),
-        (0, 100_000),
-    ] {
+    let ranges = [(0, 5), (17, 40), (999, 1003), (3000, 3999), (3300, 3700), (12_345, 67_890), (0, 100_000)];
+    for (a, b) in ranges {
         let [lo, hi] = env.min_max(a..b, &sample);
         let [elo, ehi] = exact(&v[a..b]);
-        if elo.is_nan() {
-            assert!(lo.is_nan() && hi.is_nan(), "{a}..{b}: only NaN inside");
-            continue;
-        }
-        // Blocks may reach past either end, so the envelope bounds the exact range.
-        assert!(
-            lo <= elo && hi >= ehi,
-            "{a}..{b}: {lo}..{hi} vs {elo}..{ehi}"
-        );
+        // Blocks may reach past either end, so the envelope bounds the exact range …
+        assert!(elo.is_nan() || (lo <= elo && hi >= ehi), "{a}..{b}: {lo}..{hi} vs {elo}..{ehi}");
         if b - a < 32 {
             assert_eq!([lo, hi], [elo, ehi], "{a}..{b}: short ranges are exact");
         }
-        // And it reaches at most a quarter of the range beyond each end.
+        // … by at most a quarter of the range at each end.
         let q = (b - a) / 4;
         let [wlo, whi] = exact(&v[a.saturating_sub(q)..(b + q).min(v.len())]);
-        assert!(
-            lo >= wlo && hi <= whi,
-            "{a}..{b}: {lo}..{hi} beyond {wlo}..{whi}"
-        );
+        if wlo.is_nan() {
+            assert!(lo.is_nan() && hi.is_nan(), "{a}..{b}: only NaN near");
+        } else {
+            assert!(lo >= wlo && hi <= whi, "{a}..{b}: {lo}..{hi} beyond {wlo}..{whi}");
+        }
     }
 }
 
 #[test]
 fn a_million_points_draw_as_two_per_pixel_column() {
     let n = 1_000_000;
-    let v = series(n);
+    let v = series(n, 10_000);
     let sample = |i: usize| v[i];
     let env = Envelope::new(n, sample);
     let pts = env.points(0..n, 600, &sample);

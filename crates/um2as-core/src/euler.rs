@@ -245,17 +245,32 @@ impl Sequence {
     /// [`Sequence::solutions`]).
     pub fn first_solutions(self, m: [&[f64]; 9], out: [&mut [f64]; 3], lock: &mut [bool]) {
         let n = lock.len();
-        let m = m.map(|s| &s[..n]);
+        let (i, j, k, s) = self.frame();
+        let e = |r: usize, c: usize| &m[3 * r + c][..n];
         let [phi, theta, psi] = out;
         let (phi, theta, psi) = (&mut phi[..n], &mut theta[..n], &mut psi[..n]);
-        for t in 0..n {
-            let (a, l) = self.first_solution(|r, c| m[3 * r + c][t]);
-            phi[t] = a[0];
-            theta[t] = a[1];
-            psi[t] = a[2];
-            lock[t] = l;
+        // The same formulas as `first_solution`, with the elements picked once, outside the loop.
+        if self.is_proper_euler() {
+            let (ii, ji, ki, ij, ik) = (e(i, i), e(j, i), e(k, i), e(i, j), e(i, k));
+            for t in 0..n {
+                let sb = (ji[t] * ji[t] + ki[t] * ki[t]).sqrt();
+                phi[t] = atan2(ji[t], -s * ki[t]);
+                theta[t] = atan2(sb, ii[t].clamp(-1.0, 1.0));
+                psi[t] = atan2(ij[t], s * ik[t]);
+                lock[t] = sb < LOCK_SIN;
+            }
+        } else {
+            let (ik, ii, ij, jk, kk) = (e(i, k), e(i, i), e(i, j), e(j, k), e(k, k));
+            for t in 0..n {
+                let cb = (ii[t] * ii[t] + ij[t] * ij[t]).sqrt();
+                phi[t] = atan2(-s * jk[t], kk[t]);
+                theta[t] = atan2((s * ik[t]).clamp(-1.0, 1.0), cb);
+                psi[t] = atan2(-s * ij[t], ii[t]);
+                lock[t] = cb < LOCK_SIN;
+            }
         }
     }
+
 
     /// The third angle that, with the given first and second, best reproduces `r`: the angle of
     /// `(R_a(first)·R_b(second))ᵀ · r` about the third axis. Exact where `r` is reachable with

@@ -40,7 +40,7 @@ enum Command {
     Markers {
         /// The angle file (Fig. 4.4 layout, degrees).
         angles: PathBuf,
-        /// The trial to write (.tdc).
+        /// The trial to write: .tdc, .trc, .csv or .c3d.
         #[arg(short, long)]
         output: PathBuf,
         /// Built-in model: thesis, upper-limb or whole-body.

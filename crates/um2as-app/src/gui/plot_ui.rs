@@ -140,7 +140,8 @@ fn joint_plot_ui(
         .link_cursor(group, [true, false])
         .include_x(view.x_of_row(0.0))
         .include_x(view.x_of_row(n.saturating_sub(1) as f64))
-        .y_axis_label("deg");
+        .y_axis_label("deg")
+        .y_axis_min_width(30.0);
     if last {
         plot = plot.x_axis_label(match view.settings.x_axis {
             XAxis::Frame => "frame",

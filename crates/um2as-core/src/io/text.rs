@@ -314,49 +314,6 @@ impl<'a> Fields<'a> {
     }
 }
 
-/// Exact powers of ten, up to the largest that an `f64` holds exactly and that
-/// [`short_decimal`] needs.
-const POW10: [f64; 16] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-];
-
-/// The fast path of [`Fields::next_number`]: a number `[-]digits[.digits]` of at most 15
-/// digits, without exponent, and the bytes it took; `None` for anything else, which
-/// `fast_float2` then parses. Exact (Clinger 1990): the digits as an integer and the power of
-/// ten are both exact `f64`s (below 2^53 and 10^22), so their one correctly rounded quotient
-/// is the correctly rounded value of the decimal.
-#[inline]
-fn short_decimal(s: &[u8]) -> Option<(f64, usize)> {
-    let neg = s.first() == Some(&b'-');
-    let mut i = usize::from(neg);
-    let (mut m, mut digits, mut frac) = (0u64, 0usize, 0usize);
-    while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|d| *d < 10) {
-        m = m * 10 + u64::from(d);
-        digits += 1;
-        i += 1;
-        if digits > 15 {
-            return None;
-        }
-    }
-    if s.get(i) == Some(&b'.') {
-        i += 1;
-        while let Some(d) = s.get(i).map(|b| b.wrapping_sub(b'0')).filter(|d| *d < 10) {
-            m = m * 10 + u64::from(d);
-            digits += 1;
-            frac += 1;
-            i += 1;
-            if digits > 15 {
-                return None;
-            }
-        }
-    }
-    if digits == 0 || matches!(s.get(i), Some(b'e' | b'E')) {
-        return None;
-    }
-    let v = m as f64 / POW10[frac];
-    Some((if neg { -v } else { v }, i))
-}
-
 /// Why [`rate_from_times`] found no constant sample rate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum RateError {
@@ -731,43 +688,5 @@ mod tests {
             x *= 1.000_123_4;
         }
         assert!(exact_degrees(f64::NAN).is_nan());
-    }
-
-    #[test]
-    fn the_short_decimal_fast_path_agrees_with_fast_float() {
-        let mut cases: Vec<String> = [
-            "0",
-            "-0",
-            "1.",
-            ".5",
-            "-.5",
-            "007",
-            "123456789012345",
-            "1234567890123456",
-            "0.000000000000001",
-            "99999999.9999999",
-            "1e5",
-            "-",
-            ".",
-            "-1.5x",
-        ]
-        .map(String::from)
-        .to_vec();
-        let mut x = 1e-9_f64;
-        while x < 1e12 {
-            for d in 0..12 {
-                cases.push(format!("{:.*}", d, x));
-                cases.push(format!("{:.*}", d, -x * 1.37));
-            }
-            x *= 1.618;
-        }
-        for c in &cases {
-            let fast = short_decimal(c.as_bytes());
-            let full = fast_float2::parse_partial::<f64, _>(c.as_bytes()).ok();
-            if let Some((v, n)) = fast {
-                let (w, m) = full.unwrap();
-                assert_eq!((v.to_bits(), n), (w.to_bits(), m), "{c}");
-            }
-        }
     }
 }
