@@ -57,18 +57,29 @@ pub fn noise(study: &Study) -> Figure {
                 .enumerate()
                 .map(|(j, name)| Series {
                     label: name.clone(),
-                    points: study.levels.iter().zip(&study.sd).map(|(x, sd)| (*x, sd[j][r])).collect(),
+                    points: study
+                        .levels
+                        .iter()
+                        .zip(&study.sd)
+                        .map(|(x, sd)| (*x, sd[j][r]))
+                        .collect(),
                     colour: PALETTE[j],
                 })
                 .collect(),
             log: true,
-            x_range: Some((study.levels[0] / 1.25, study.levels[study.levels.len() - 1] * 1.25)),
+            x_range: Some((
+                study.levels[0] / 1.25,
+                study.levels[study.levels.len() - 1] * 1.25,
+            )),
             x_ticks: Some(study.levels.clone()),
             legend: (r == 0).then_some(SeriesLabelPosition::UpperLeft),
         })
         .collect();
     Figure {
-        title: format!("Noise study, thesis one-side model, gait cycle: {}", study.source.label()),
+        title: format!(
+            "Noise study, thesis one-side model, gait cycle: {}",
+            study.source.label()
+        ),
         panels,
         columns: 3,
         size: (1800, 640),

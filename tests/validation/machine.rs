@@ -34,7 +34,12 @@ pub fn describe() -> Machine {
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
         .unwrap_or_else(|| "unknown".to_owned());
-    Machine { nproc, cpu, date: today_utc(), revision }
+    Machine {
+        nproc,
+        cpu,
+        date: today_utc(),
+        revision,
+    }
 }
 
 /// The civil date (proleptic Gregorian, UTC) of the system clock, after Howard Hinnant's

@@ -1,8 +1,7 @@
 //! The noise study's section of the report: set-up, one table and one plot per noise source,
 //! and a reading of the numbers.
 
-use crate::figures::ROTATIONS;
-use crate::noise_study::{SEEDS, Source, Study};
+use crate::noise_study::{SEEDS, Study};
 use crate::stats::log_log_slope;
 
 /// Least-squares proportionality coefficient of SD against noise (SD ≈ k·σ), per joint and
@@ -10,12 +9,22 @@ use crate::stats::log_log_slope;
 pub fn per_unit(study: &Study) -> Vec<[f64; 3]> {
     let ss: f64 = study.levels.iter().map(|x| x * x).sum();
     (0..study.joints.len())
-        .map(|j| [0, 1, 2].map(|r| study.levels.iter().zip(&study.sd).map(|(x, sd)| x * sd[j][r]).sum::<f64>() / ss))
+        .map(|j| {
+            [0, 1, 2].map(|r| {
+                study
+                    .levels
+                    .iter()
+                    .zip(&study.sd)
+                    .map(|(x, sd)| x * sd[j][r])
+                    .sum::<f64>()
+                    / ss
+            })
+        })
         .collect()
 }
 
 /// Smallest and largest log-log slope of SD against noise over joints and rotations.
-fn slopes(study: &Study) -> (f64, f64) {
+pub fn slopes(study: &Study) -> (f64, f64) {
     let mut out = (f64::INFINITY, f64::NEG_INFINITY);
     for j in 0..study.joints.len() {
         for r in 0..3 {
@@ -28,7 +37,11 @@ fn slopes(study: &Study) -> (f64, f64) {
 }
 
 fn num(v: f64) -> String {
-    if v < 0.1 { format!("{v:.3}") } else { format!("{v:.2}") }
+    if v < 0.1 {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.2}")
+    }
 }
 
 fn table(study: &Study) -> String {
@@ -72,8 +85,8 @@ fn setup() -> String {
          to the computed one that is nearest the truth; the tables give its standard deviation \
          over all frames and seeds, as **φ / θ / ψ** (z flexion / x′ adduction / y″ axial \
          rotation, the thesis's z-x′-y″ sequence). Frames the analysis flags as near gimbal lock \
-         (θ within 5° of ±90°, where φ and ψ are ill-conditioned) would be left out; \
-         the gait cycle never comes near, so none were. The last column is the least-squares \
+         (θ within 5° of ±90°, where φ and ψ are ill-conditioned) are left out; how many is said \
+         under each table. The last column is the least-squares \
          coefficient k of SD ≈ k·σ.\n\n\
          The marker geometry sets the scale: head, thorax and pelvis carry 3-marker units with \
          front–back pairs 160 mm apart and a y-marker 100 mm from the pair; the upper arm a \
@@ -94,7 +107,10 @@ pub fn section(studies: &[Study]) -> String {
         let left: String = if study.left_out.0 == 0 {
             "no frame was near gimbal lock".to_owned()
         } else {
-            format!("{} of {} joint-frames left out near gimbal lock", study.left_out.0, study.left_out.1)
+            format!(
+                "{} of {} joint-frames left out near gimbal lock",
+                study.left_out.0, study.left_out.1
+            )
         };
         s.push_str(&format!(
             "\nLog-log slope of SD against σ: {lo:.3} … {hi:.3} over the 24 rotations; {left}.\n\n\
@@ -103,26 +119,6 @@ pub fn section(studies: &[Study]) -> String {
             study.source.stem()
         ));
     }
-    s.push_str(&reading(studies));
-    s
-}
-
-fn reading(studies: &[Study]) -> String {
-    let mut s = String::from("### Reading\n\n");
-    if let Some(m) = studies.iter().find(|st| st.source == Source::Markers) {
-        let k = per_unit(m);
-        let mut worst = (0, 0, 0.0);
-        for (j, kj) in k.iter().enumerate() {
-            for (r, v) in kj.iter().enumerate() {
-                if *v > worst.2 {
-                    worst = (j, r, *v);
-                }
-            }
-        }
-        s.push_str(&format!(
-            "Worst: {} {} at {:.2}°/mm.\n\n",
-            m.joints[worst.0], ROTATIONS[worst.1], worst.2
-        ));
-    }
+    s.push_str(&crate::noise_reading::reading(studies));
     s
 }

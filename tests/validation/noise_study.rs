@@ -88,7 +88,11 @@ pub fn gait_motion_thesis(model: &BodyModel) -> Motion {
     let ids: Vec<String> = model.joints.iter().map(|j| j.id.clone()).collect();
     let cols: Vec<usize> = ids
         .iter()
-        .map(|id| full.column(id).or_else(|| full.column(&format!("right_{id}"))).expect("gait joint"))
+        .map(|id| {
+            full.column(id)
+                .or_else(|| full.column(&format!("right_{id}")))
+                .expect("gait joint")
+        })
         .collect();
     let mut a = Vec::with_capacity(full.frames() * ids.len() * 3);
     for f in 0..full.frames() {
@@ -96,7 +100,12 @@ pub fn gait_motion_thesis(model: &BodyModel) -> Motion {
             a.extend_from_slice(&full.get(f, *c));
         }
     }
-    Motion { joints: ids, rate_hz: full.rate_hz, angles: a, root_path: None }
+    Motion {
+        joints: ids,
+        rate_hz: full.rate_hz,
+        angles: a,
+        root_path: None,
+    }
 }
 
 /// What one seeded run gives.
@@ -108,11 +117,30 @@ struct Outcome {
     total: usize,
 }
 
-fn one_run(model: &BodyModel, motion: &Motion, exact: &Trial, source: Source, sigma: f64, seed: u64) -> Outcome {
+fn one_run(
+    model: &BodyModel,
+    motion: &Motion,
+    exact: &Trial,
+    source: Source,
+    sigma: f64,
+    seed: u64,
+) -> Outcome {
     let (trial, rms_3d_mm) = match source {
         Source::Markers => {
-            let t = apply(exact, &Realism { noise_mm: sigma, seed, ..Realism::default() });
-            let sq: f64 = t.positions().iter().zip(exact.positions()).map(|(a, b)| (a - b).powi(2)).sum();
+            let t = apply(
+                exact,
+                &Realism {
+                    noise_mm: sigma,
+                    seed,
+                    ..Realism::default()
+                },
+            );
+            let sq: f64 = t
+                .positions()
+                .iter()
+                .zip(exact.positions())
+                .map(|(a, b)| (a - b).powi(2))
+                .sum();
             let n = (exact.positions().len() / 3) as f64;
             (t, (sq / n).sqrt())
         }
@@ -138,8 +166,17 @@ fn one_run(model: &BodyModel, motion: &Motion, exact: &Trial, source: Source, si
             }
         }
     }
-    let rot_sq = rms_error_deg(model, &table, motion).iter().map(|(_, rot)| rot * rot).collect();
-    Outcome { err, rot_sq, rms_3d_mm, left_out, total }
+    let rot_sq = rms_error_deg(model, &table, motion)
+        .iter()
+        .map(|(_, rot)| rot * rot)
+        .collect();
+    Outcome {
+        err,
+        rot_sq,
+        rms_3d_mm,
+        left_out,
+        total,
+    }
 }
 
 /// Runs the study for `source` at `levels`, [`SEEDS`] seeds each.
@@ -147,7 +184,9 @@ pub fn run(source: Source, levels: &[f64]) -> Study {
     let model = builtin::thesis();
     let motion = gait_motion_thesis(&model);
     let exact = markers(&model, &motion);
-    let jobs: Vec<(usize, u64)> = (0..levels.len()).flat_map(|l| (0..SEEDS).map(move |s| (l, s))).collect();
+    let jobs: Vec<(usize, u64)> = (0..levels.len())
+        .flat_map(|l| (0..SEEDS).map(move |s| (l, s)))
+        .collect();
     let outcomes: Vec<(usize, Outcome)> = jobs
         .par_iter()
         .map(|&(l, s)| {
@@ -179,9 +218,15 @@ pub fn run(source: Source, levels: &[f64]) -> Study {
             study.left_out.0 += o.left_out;
             study.left_out.1 += o.total;
         }
-        study.sd.push(acc.iter().map(|m| m.map(|x| x.sd())).collect());
-        study.mean.push(acc.iter().map(|m| m.map(|x| x.mean())).collect());
-        study.rotation_rms.push(rot_sq.iter().map(|s| (s / runs).sqrt()).collect());
+        study
+            .sd
+            .push(acc.iter().map(|m| m.map(|x| x.sd())).collect());
+        study
+            .mean
+            .push(acc.iter().map(|m| m.map(|x| x.mean())).collect());
+        study
+            .rotation_rms
+            .push(rot_sq.iter().map(|s| (s / runs).sqrt()).collect());
         study.rms_3d_mm.push(mm / runs);
     }
     study

@@ -3,12 +3,12 @@
 //! it.
 
 use crate::atomic;
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ExtendedColorType, ImageEncoder};
 use plotters::coord::Shift;
 use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
-use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-use image::{ExtendedColorType, ImageEncoder};
 use std::error::Error;
 use std::path::Path;
 
@@ -90,13 +90,18 @@ pub fn save(fig: &Figure, path: &Path) -> Result<(), Box<dyn Error>> {
         root.fill(&WHITE)?;
         let root = root.titled(&fig.title, (FONT, 30))?;
         let rows = fig.panels.len().div_ceil(fig.columns);
-        for (area, panel) in root.split_evenly((rows, fig.columns)).iter().zip(&fig.panels) {
+        for (area, panel) in root
+            .split_evenly((rows, fig.columns))
+            .iter()
+            .zip(&fig.panels)
+        {
             draw_panel(area, panel)?;
         }
         root.present()?;
     }
     let mut png = Vec::new();
-    let encoder = PngEncoder::new_with_quality(&mut png, CompressionType::Best, FilterType::Adaptive);
+    let encoder =
+        PngEncoder::new_with_quality(&mut png, CompressionType::Best, FilterType::Adaptive);
     encoder.write_image(&buf, w, h, ExtendedColorType::Rgb8)?;
     atomic::write(path, &png)?;
     Ok(())
@@ -104,8 +109,18 @@ pub fn save(fig: &Figure, path: &Path) -> Result<(), Box<dyn Error>> {
 
 /// The finite data's bounds, padded: 5 % on linear axes, a factor 1.3 on log axes.
 fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
-    let pts = || p.series.iter().flat_map(|s| &s.points).filter(|(x, y)| x.is_finite() && y.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let pts = || {
+        p.series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+    };
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts() {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
@@ -116,18 +131,28 @@ fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
         return (x0 / 1.3, x1 * 1.3, y0 / 1.3, y1 * 1.3);
     }
     let pad = |a: f64, b: f64| {
-        let d = if b > a { 0.05 * (b - a) } else { a.abs().max(1e-300) * 0.5 };
+        let d = if b > a {
+            0.05 * (b - a)
+        } else {
+            a.abs().max(1e-300) * 0.5
+        };
         (a - d, b + d)
     };
     let ((x0, x1), (y0, y1)) = ((x0, x1), pad(y0, y1));
     (x0 - 0.5, x1 + 0.5, y0, y1)
 }
 
-fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result<(), Box<dyn Error>> {
+fn draw_panel(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    p: &Panel,
+) -> Result<(), Box<dyn Error>> {
     let (x0, x1, y0, y1) = bounds(p);
     let (x0, x1) = p.x_range.unwrap_or((x0, x1));
     let mut b = ChartBuilder::on(area);
-    b.caption(&p.title, (FONT, 22)).margin(14).x_label_area_size(48).y_label_area_size(86);
+    b.caption(&p.title, (FONT, 22))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(86);
     if p.log {
         let (x, y) = (log_axis(x0, x1, p.x_ticks.clone()), log_axis(y0, y1, None));
         let mut chart = b.build_cartesian_2d(x, y)?;
@@ -144,10 +169,17 @@ fn draw_panel(area: &DrawingArea<BitMapBackend<'_>, Shift>, p: &Panel) -> Result
 fn log_axis(lo: f64, hi: f64, ticks: Option<Vec<f64>>) -> WithKeyPoints<LogCoord<f64>> {
     let decades = lo.log10().floor() as i32..=hi.log10().ceil() as i32;
     let at = |ms: &[u32]| -> Vec<f64> {
-        decades.clone().flat_map(|k| ms.iter().map(move |m| f64::from(*m) * 10f64.powi(k))).filter(|v| (lo..=hi).contains(v)).collect()
+        decades
+            .clone()
+            .flat_map(|k| ms.iter().map(move |m| f64::from(*m) * 10f64.powi(k)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
     };
     let bold = ticks.unwrap_or_else(|| at(&[1, 2, 5]));
-    (lo..hi).log_scale().with_key_points(bold).with_light_points(at(&[1, 2, 3, 4, 5, 6, 7, 8, 9]))
+    (lo..hi)
+        .log_scale()
+        .with_key_points(bold)
+        .with_light_points(at(&[1, 2, 3, 4, 5, 6, 7, 8, 9]))
 }
 
 fn lines<'a, 'b: 'a, X, Y>(
@@ -172,11 +204,16 @@ where
         .draw()?;
     for s in &p.series {
         let style = s.colour.stroke_width(2);
-        let pieces = s.points.split(|(x, y)| !(x.is_finite() && y.is_finite())).filter(|c| !c.is_empty());
+        let pieces = s
+            .points
+            .split(|(x, y)| !(x.is_finite() && y.is_finite()))
+            .filter(|c| !c.is_empty());
         for (k, piece) in pieces.enumerate() {
-            let ann = chart.draw_series(LineSeries::new(piece.iter().copied(), style).point_size(3))?;
+            let ann =
+                chart.draw_series(LineSeries::new(piece.iter().copied(), style).point_size(3))?;
             if k == 0 {
-                ann.label(&s.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+                ann.label(&s.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
         }
     }
@@ -206,5 +243,9 @@ fn tick(v: f64, span: Option<f64>) -> String {
     let unit = if span.is_some() { scale / 10.0 } else { scale };
     let decimals = (1 - unit.log10().floor() as i32).clamp(0, 6) as usize;
     let s = format!("{v:.decimals$}");
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_owned() } else { s }
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
 }

@@ -8,7 +8,13 @@ use crate::stats::Summary;
 use crate::test8_paths::{NOISY_PX, Path, Run, THESIS};
 
 /// The whole report.
-pub fn markdown(m: &Machine, runs: &[Run], precision: &[Run], studies: &[Study], seconds: f64) -> String {
+pub fn markdown(
+    m: &Machine,
+    runs: &[Run],
+    precision: &[Run],
+    studies: &[Study],
+    seconds: f64,
+) -> String {
     let mut s = header(m, seconds);
     s.push_str(&test8_section(runs));
     s.push_str(&precision_section(precision));
@@ -35,17 +41,29 @@ fn header(m: &Machine, seconds: f64) -> String {
 
 /// A relative error in percent for the table: scientific notation below 0.01.
 fn pct(v: f64) -> String {
-    if v.abs() < 0.01 && v != 0.0 { format!("{v:.2e}") } else { format!("{v:+.3}") }
+    if v.abs() < 0.01 && v != 0.0 {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:+.3}")
+    }
 }
 
 /// A number of degrees: scientific notation below 0.01.
 fn deg(v: f64) -> String {
-    if v.abs() < 1e-2 { format!("{v:.1e}") } else { format!("{v:.2}") }
+    if v.abs() < 1e-2 {
+        format!("{v:.1e}")
+    } else {
+        format!("{v:.2}")
+    }
 }
 
 /// A standard deviation in percent: no sign.
 fn sd_pct(v: f64) -> String {
-    if v < 0.01 { format!("{v:.2e}") } else { format!("{v:.3}") }
+    if v < 0.01 {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.3}")
+    }
 }
 
 fn test8_section(runs: &[Run]) -> String {
@@ -82,7 +100,8 @@ fn test8_section(runs: &[Run]) -> String {
         "\nThe cameras are the lab's layout (Fig. 2.1): 2 cameras 90° apart, 2.4 m from the subject, \
          focal length 1200 px, calibrated by DLT on a 27-point object and triangulated by least \
          squares; the exact path's markers come back with a 3-D RMS error of {} mm, the noisy \
-         path's ({NOISY_PX} px on every image coordinate, calibration included) with {:.2} mm. \
+         path's ({NOISY_PX} px on every image coordinate, calibration included; seed 11, as in \
+         `test8_through_two_noisy_cameras`) with {:.2} mm. \
          On the noisy path the {} joint-frames (of 288) that the analysis flags as near gimbal \
          lock (θ within 5° of ±90°, where φ and ψ are ill-conditioned, and TEST8 sweeps θ \
          through −90° in 3 joints) are left out; on the exact paths nothing is left out. Relative \
@@ -94,8 +113,8 @@ fn test8_section(runs: &[Run]) -> String {
     ));
     s.push_str(
         "**Why percent then and 1e-12 % now.** The thesis traces its errors to round-off \
-         (§4.4): in its 1997 single-precision program, with the markers and angles passed \
-         between Gen_Mark and UM²AS as decimal text, each rounding is compounded through the \
+         (§4.4): in a 1997 program, likely of single-precision numbers, with the markers and angles \
+         passed between Gen_Mark and UM²AS as decimal text, each rounding is compounded through the \
          chain of rotations — most for ψ, the last rotation generated and the one recovered \
          from θ and cos θ, so amplified where cos θ is small — and eq. 4.10 then divides by true \
          angles as small as 1°. um2as computes in `f64` (16 digits instead of 7), writes TDC \
@@ -111,17 +130,42 @@ fn test8_section(runs: &[Run]) -> String {
 }
 
 fn precision_section(runs: &[Run]) -> String {
-    let mut s = String::from("| precision | min (%) | max (%) | mean (%) | SD (%) | max abs. error (°) |\n|---|---:|---:|---:|---:|---:|\n");
+    let mut s = String::from(
+        "| precision | min (%) | max (%) | mean (%) | SD (%) | max abs. error (°) |\n|---|---:|---:|---:|---:|---:|\n",
+    );
     for run in runs {
         let r = Summary::of(run.all_rel());
-        s.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", run.path.label(), pct(r.min), pct(r.max), pct(r.mean), sd_pct(r.sd), deg(run.max_abs_deg)));
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            run.path.label(),
+            pct(r.min),
+            pct(r.max),
+            pct(r.mean),
+            sd_pct(r.sd),
+            deg(run.max_abs_deg)
+        ));
     }
-    s.push_str(
+    let two = runs
+        .iter()
+        .find(|r| r.path == Path::TwoDecimalMarkers)
+        .map(|r| Summary::of(r.all_rel()));
+    let (lo, hi, _, sd) = THESIS;
+    let evidence = two.map_or(String::new(), |t| {
+        format!(
+            " (range {} … {} % against {lo} … {hi} %, SD {} % against {sd} %)",
+            pct(t.min),
+            pct(t.max),
+            sd_pct(t.sd)
+        )
+    });
+    s.push_str(&format!(
         "\nSingle precision alone moves the result by only ~1e-3 %, and a 3-decimal angle file \
-         by ~0.05 % at the smallest angles; markers stored to 0.01 mm — 2 decimals in a text \
-         file — give relative errors of the thesis's order (SD and range within a factor of 3 to \
-         5), the largest at the frames near gimbal lock and at the smallest true angles.\n\n",
-    );
+         not at all (TEST8's angles are whole degrees); markers stored to 0.01 mm — 2 decimals \
+         in a text file — give relative errors of the thesis's order{evidence}, the largest at \
+         the frames near gimbal lock and at the smallest true angles. So the thesis's \
+         percent-level errors were most likely the rounding of numbers in its files, amplified \
+         as its §4.4 describes, more than single-precision arithmetic alone.\n\n"
+    ));
     s
 }
 
@@ -138,7 +182,9 @@ fn plots_section(runs: &[Run]) -> String {
     );
     for (j, (id, ..)) in um2as_core::model::builtin::THESIS_JOINTS.iter().enumerate() {
         let name = &runs[0].joints[j];
-        s.push_str(&format!("### {name}\n\n![TEST8 relative error, {name}](validation/test8_{id}.png)\n\n"));
+        s.push_str(&format!(
+            "### {name}\n\n![TEST8 relative error, {name}](validation/test8_{id}.png)\n\n"
+        ));
     }
     s
 }

@@ -21,13 +21,25 @@ impl Summary {
         let v: Vec<f64> = xs.into_iter().filter(|x| x.is_finite()).collect();
         let n = v.len();
         if n == 0 {
-            return Self { n, min: f64::NAN, max: f64::NAN, mean: f64::NAN, sd: f64::NAN };
+            return Self {
+                n,
+                min: f64::NAN,
+                max: f64::NAN,
+                mean: f64::NAN,
+                sd: f64::NAN,
+            };
         }
         let mean = v.iter().sum::<f64>() / n as f64;
         let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
         let min = v.iter().copied().fold(f64::INFINITY, f64::min);
         let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Self { n, min, max, mean, sd: var.sqrt() }
+        Self {
+            n,
+            min,
+            max,
+            mean,
+            sd: var.sqrt(),
+        }
     }
 }
 
@@ -65,7 +77,9 @@ impl Moments {
     /// Standard deviation about the mean (n − 1 in the denominator).
     pub fn sd(&self) -> f64 {
         let n = self.n as f64;
-        ((self.sum_sq - self.sum * self.sum / n) / (n - 1.0).max(1.0)).max(0.0).sqrt()
+        ((self.sum_sq - self.sum * self.sum / n) / (n - 1.0).max(1.0))
+            .max(0.0)
+            .sqrt()
     }
 }
 

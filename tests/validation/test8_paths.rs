@@ -37,7 +37,11 @@ impl Path {
     pub const ALL: [Self; 3] = [Self::Direct, Self::ExactCameras, Self::NoisyCameras];
 
     /// The precision experiments, in the report's order.
-    pub const PRECISION: [Self; 3] = [Self::SingleMarkers, Self::TwoDecimalMarkers, Self::ThreeDecimalAngles];
+    pub const PRECISION: [Self; 3] = [
+        Self::SingleMarkers,
+        Self::TwoDecimalMarkers,
+        Self::ThreeDecimalAngles,
+    ];
 
     /// How the report names the path.
     pub fn label(self) -> String {
@@ -55,9 +59,13 @@ impl Path {
     pub fn plot_title(self) -> String {
         match self {
             Self::Direct => "direct: TEST8, Gen_Mark, TDC file, analysis".to_owned(),
-            Self::ExactCameras => "through 2 exact cameras: calibrate, triangulate, analyse".to_owned(),
+            Self::ExactCameras => {
+                "through 2 exact cameras: calibrate, triangulate, analyse".to_owned()
+            }
             Self::NoisyCameras => {
-                format!("through 2 cameras with {NOISY_PX} px noise (frames near gimbal lock left out)")
+                format!(
+                    "through 2 cameras with {NOISY_PX} px noise (frames near gimbal lock left out)"
+                )
             }
             other => other.label(),
         }
@@ -126,7 +134,14 @@ pub fn run(path: Path) -> Run {
         max_abs_deg = max_abs_deg.max(max_error_deg(&table, &truth));
     }
     let joints = table.columns.iter().map(|c| c.name.clone()).collect();
-    Run { path, joints, rel, max_abs_deg, left_out, rms_3d_mm }
+    Run {
+        path,
+        joints,
+        rel,
+        max_abs_deg,
+        left_out,
+        rms_3d_mm,
+    }
 }
 
 /// The trial with `round` applied to every coordinate.
@@ -138,11 +153,17 @@ fn rounded(trial: &Trial, round: impl Fn(f64) -> f64) -> Trial {
 impl Run {
     /// Every kept relative error, percent.
     pub fn all_rel(&self) -> impl Iterator<Item = f64> + '_ {
-        self.rel.iter().flat_map(|row| row.iter().flatten().copied())
+        self.rel
+            .iter()
+            .flat_map(|row| row.iter().flatten().copied())
     }
 
     /// The relative error of joint `j`, rotation `r`, per frame (frame numbers from 1).
     pub fn series(&self, j: usize, r: usize) -> Vec<(f64, f64)> {
-        self.rel.iter().enumerate().map(|(f, row)| ((f + 1) as f64, row[j][r])).collect()
+        self.rel
+            .iter()
+            .enumerate()
+            .map(|(f, row)| ((f + 1) as f64, row[j][r]))
+            .collect()
     }
 }

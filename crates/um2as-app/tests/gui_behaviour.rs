@@ -425,13 +425,15 @@ fn dropping_a_file_on_the_window_opens_it() {
 fn choosing_frames_analyses_only_those_frames() {
     let mut h = paused();
     open_menu_item(&mut h, "Joints", "Choose joints and frames…");
-    h.get_by_role_and_label(Role::CheckBox, "All frames").click();
+    h.get_by_role_and_label(Role::CheckBox, "All frames")
+        .click();
     h.run();
     assert_eq!(h.state().session().unwrap().choice.frames, Some(0..600));
     h.get_by_label("From frame");
     h.state_mut().push(Command::SetFrames(Some(100..250)));
     h.run();
-    h.get_by_role_and_label(Role::Button, "Calculate angles").click();
+    h.get_by_role_and_label(Role::Button, "Calculate angles")
+        .click();
     h.run_steps(1);
     wait_for_calculate(&mut h);
     let table = &h.state().analysed().unwrap().table;

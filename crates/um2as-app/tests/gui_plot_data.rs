@@ -35,12 +35,23 @@ fn envelope_min_max_covers_the_range_and_is_exact_for_short_ones() {
     let v = series(100_000, 1000);
     let sample = |i: usize| v[i];
     let env = Envelope::new(v.len(), sample);
-    let ranges = [(0, 5), (17, 40), (999, 1003), (3000, 3999), (3300, 3700), (12_345, 67_890), (0, 100_000)];
+    let ranges = [
+        (0, 5),
+        (17, 40),
+        (999, 1003),
+        (3000, 3999),
+        (3300, 3700),
+        (12_345, 67_890),
+        (0, 100_000),
+    ];
     for (a, b) in ranges {
         let [lo, hi] = env.min_max(a..b, &sample);
         let [elo, ehi] = exact(&v[a..b]);
         // Blocks may reach past either end, so the envelope bounds the exact range …
-        assert!(elo.is_nan() || (lo <= elo && hi >= ehi), "{a}..{b}: {lo}..{hi} vs {elo}..{ehi}");
+        assert!(
+            elo.is_nan() || (lo <= elo && hi >= ehi),
+            "{a}..{b}: {lo}..{hi} vs {elo}..{ehi}"
+        );
         if b - a < 32 {
             assert_eq!([lo, hi], [elo, ehi], "{a}..{b}: short ranges are exact");
         }
@@ -50,7 +61,10 @@ fn envelope_min_max_covers_the_range_and_is_exact_for_short_ones() {
         if wlo.is_nan() {
             assert!(lo.is_nan() && hi.is_nan(), "{a}..{b}: only NaN near");
         } else {
-            assert!(lo >= wlo && hi <= whi, "{a}..{b}: {lo}..{hi} beyond {wlo}..{whi}");
+            assert!(
+                lo >= wlo && hi <= whi,
+                "{a}..{b}: {lo}..{hi} beyond {wlo}..{whi}"
+            );
         }
     }
 }

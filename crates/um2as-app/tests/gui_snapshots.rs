@@ -8,8 +8,12 @@ use um2as_app::gui::{App, Command, ExportRegion, Tone};
 
 /// The demo, paused at `frame`, in a small window.
 fn at_frame(frame: usize) -> Harness<'static, App> {
+    at_frame_in(frame, [1024.0, 640.0])
+}
+
+fn at_frame_in(frame: usize, size: [f32; 2]) -> Harness<'static, App> {
     let mut h = Harness::builder()
-        .with_size([1024.0, 640.0])
+        .with_size(size)
         .with_step_dt(1.0 / 64.0)
         .with_max_steps(20)
         .with_render_cursor(false)
@@ -29,7 +33,7 @@ fn main_window_on_the_demo() {
 
 #[test]
 fn joint_dialog() {
-    let mut h = at_frame(40);
+    let mut h = at_frame_in(40, [800.0, 560.0]);
     h.state_mut().push(Command::ShowJoints(true));
     h.run();
     // A new window is invisible in its first frame (egui sizes it); show it.

@@ -179,7 +179,10 @@ pub fn analyse(
             .joint(id)
             .ok_or_else(|| AnalysisError::UnknownJoint(id.clone()))?;
         let tracker = Tracker::new(j.sequence, *dofs)
-            .map_err(|source| AnalysisError::Dofs { joint: id.clone(), source })?
+            .map_err(|source| AnalysisError::Dofs {
+                joint: id.clone(),
+                source,
+            })?
             .with_negative_middle(j.signs[1] == crate::model::Sign::Minus);
         let proximal = if j.proximal == LAB {
             None
@@ -267,7 +270,13 @@ impl Work {
     /// One joint over the chunk's `n` frames: `B = Pᵀ·D` for every frame, the principal
     /// solutions in bulk, then the sequential continuity choice.
     /// `slot(t)` is the index in the table's frame-major (frame, joint) order of chunk frame `t`.
-    fn joint(&mut self, pj: &mut PlannedJoint, n: usize, table: &mut AngleTable, slot: impl Fn(usize) -> usize) {
+    fn joint(
+        &mut self,
+        pj: &mut PlannedJoint,
+        n: usize,
+        table: &mut AngleTable,
+        slot: impl Fn(usize) -> usize,
+    ) {
         let d = &self.segments[pj.distal];
         match pj.proximal {
             Some(p) => {
@@ -275,8 +284,16 @@ impl Work {
                 for r in 0..3 {
                     for c in 0..3 {
                         let out = &mut self.b[(3 * r + c) * CHUNK..][..n];
-                        let (p0, p1, p2) = (&p[r * CHUNK..][..n], &p[(3 + r) * CHUNK..][..n], &p[(6 + r) * CHUNK..][..n]);
-                        let (d0, d1, d2) = (&d[c * CHUNK..][..n], &d[(3 + c) * CHUNK..][..n], &d[(6 + c) * CHUNK..][..n]);
+                        let (p0, p1, p2) = (
+                            &p[r * CHUNK..][..n],
+                            &p[(3 + r) * CHUNK..][..n],
+                            &p[(6 + r) * CHUNK..][..n],
+                        );
+                        let (d0, d1, d2) = (
+                            &d[c * CHUNK..][..n],
+                            &d[(3 + c) * CHUNK..][..n],
+                            &d[(6 + c) * CHUNK..][..n],
+                        );
                         for t in 0..n {
                             out[t] = p0[t] * d0[t] + p1[t] * d1[t] + p2[t] * d2[t];
                         }
@@ -290,10 +307,14 @@ impl Work {
             let m: [&[f64]; 9] = std::array::from_fn(|e| &self.b[e * CHUNK..][..n]);
             let (phi, rest) = self.angles.split_at_mut(CHUNK);
             let (theta, psi) = rest.split_at_mut(CHUNK);
-            pj.sequence.first_solutions(m, [phi, theta, psi], &mut self.lock[..n]);
+            pj.sequence
+                .first_solutions(m, [phi, theta, psi], &mut self.lock[..n]);
         }
         for t in 0..n {
-            let failed = pj.proximal.and_then(|p| self.errors[p][t]).or(self.errors[pj.distal][t]);
+            let failed = pj
+                .proximal
+                .and_then(|p| self.errors[p][t])
+                .or(self.errors[pj.distal][t]);
             let at = slot(t);
             if let Some(e) = failed {
                 pj.tracker.gap();
@@ -303,14 +324,22 @@ impl Work {
             }
             let r = Matrix3::from_fn(|row, col| self.b[(3 * row + col) * CHUNK + t]);
             let tr = if full {
-                let first = [self.angles[t], self.angles[CHUNK + t], self.angles[2 * CHUNK + t]];
+                let first = [
+                    self.angles[t],
+                    self.angles[CHUNK + t],
+                    self.angles[2 * CHUNK + t],
+                ];
                 pj.tracker.choose(first, self.lock[t], &r)
             } else {
                 pj.tracker.next(&r)
             };
             let a = tr.angles.to_array();
-            for k in 0..3 {
-                table.angles[3 * at + k] = a[k] * pj.signs[k];
+            for ((out, a), sign) in table.angles[3 * at..3 * at + 3]
+                .iter_mut()
+                .zip(a)
+                .zip(pj.signs)
+            {
+                *out = a * sign;
             }
             let mut fl = Flags::NONE;
             if tr.gimbal_lock {

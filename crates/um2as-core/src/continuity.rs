@@ -114,7 +114,11 @@ impl Tracker {
             (Some(prev), false) => {
                 let one = unwrap_all(first, prev);
                 let two = unwrap_all(seq.second_solution(first), prev);
-                let pick = if distance(one, prev) <= distance(two, prev) { one } else { two };
+                let pick = if distance(one, prev) <= distance(two, prev) {
+                    one
+                } else {
+                    two
+                };
                 (pick, false)
             }
             (_, true) => {
@@ -128,7 +132,11 @@ impl Tracker {
             angles[1].cos().abs() < NEAR_LOCK_RAD.sin()
         };
         self.push(angles);
-        Tracked { angles: EulerAngles::from_array(angles), gimbal_lock: lock, near_lock }
+        Tracked {
+            angles: EulerAngles::from_array(angles),
+            gimbal_lock: lock,
+            near_lock,
+        }
     }
 
     fn next_reduced(&mut self, r: &Matrix3<f64>) -> Tracked {

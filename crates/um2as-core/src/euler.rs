@@ -9,9 +9,9 @@
 //! Decomposition of one matrix gives two solutions ([`Sequence::solutions`]); choosing between
 //! them over a time series is done by [`crate::continuity::Tracker`].
 
+use crate::fastmath::atan2;
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
-use crate::fastmath::atan2;
 use std::f64::consts::PI;
 
 /// A coordinate axis of a right-handed frame.
@@ -197,7 +197,11 @@ impl Sequence {
         if lock {
             let b = first[1];
             let a = EulerAngles::new(0.0, b, self.third_given(r, 0.0, b));
-            return Decomposition { first: a, second: a, gimbal_lock: true };
+            return Decomposition {
+                first: a,
+                second: a,
+                gimbal_lock: true,
+            };
         }
         let two = self.second_solution(first);
         Decomposition {
@@ -216,12 +220,20 @@ impl Sequence {
         if self.is_proper_euler() {
             let cb = e(i, i).clamp(-1.0, 1.0);
             let sb = (e(j, i) * e(j, i) + e(k, i) * e(k, i)).sqrt();
-            let angles = [atan2(e(j, i), -s * e(k, i)), atan2(sb, cb), atan2(e(i, j), s * e(i, k))];
+            let angles = [
+                atan2(e(j, i), -s * e(k, i)),
+                atan2(sb, cb),
+                atan2(e(i, j), s * e(i, k)),
+            ];
             (angles, sb < LOCK_SIN)
         } else {
             let sb = (s * e(i, k)).clamp(-1.0, 1.0);
             let cb = (e(i, i) * e(i, i) + e(i, j) * e(i, j)).sqrt();
-            let angles = [atan2(-s * e(j, k), e(k, k)), atan2(sb, cb), atan2(-s * e(i, j), e(i, i))];
+            let angles = [
+                atan2(-s * e(j, k), e(k, k)),
+                atan2(sb, cb),
+                atan2(-s * e(i, j), e(i, i)),
+            ];
             (angles, cb < LOCK_SIN)
         }
     }
@@ -270,7 +282,6 @@ impl Sequence {
             }
         }
     }
-
 
     /// The third angle that, with the given first and second, best reproduces `r`: the angle of
     /// `(R_a(first)·R_b(second))ᵀ · r` about the third axis. Exact where `r` is reachable with

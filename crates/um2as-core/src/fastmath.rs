@@ -77,7 +77,15 @@ mod tests {
             let (y, x) = (next() * scale, next());
             worst = worst.max((atan2(y, x) - y.atan2(x)).abs());
         }
-        for (y, x) in [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0), (1.0, 1.0), (-1e-300, 1.0), (1.0, 1e-300)] {
+        for (y, x) in [
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+            (1.0, 1.0),
+            (-1e-300, 1.0),
+            (1.0, 1e-300),
+        ] {
             worst = worst.max((atan2(y, x) - f64::atan2(y, x)).abs());
         }
         assert!(worst < 1e-15, "worst {worst:e}");

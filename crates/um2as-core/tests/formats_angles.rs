@@ -112,6 +112,29 @@ fn angles_csv_round_trips_ids_frames_rate_flags_and_exact_degrees() {
 }
 
 #[test]
+fn angles_csv_frame_numbers_may_pass_u32_when_the_first_frame_does_not() {
+    let t = sample(10);
+    let mut out = Vec::new();
+    angles_csv::write(&t, u32::MAX, &mut out).unwrap();
+    assert!(
+        String::from_utf8_lossy(&out)
+            .lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("4294967305,0.1,")
+    );
+    let back = angles_csv::parse(&out, &ReadOptions::default()).unwrap();
+    assert_eq!((back.first_frame, back.table.start_frame), (u32::MAX, 10));
+    let e = csv_err(
+        "frame,time,k_phi,k_theta,k_psi,k_flags\n4294967296,0,1,2,3,\n4294967297,0.01,1,2,3,\n",
+    );
+    assert!(
+        (e.line, e.field) == (2, Some(1)) && matches!(e.kind, TextErrorKind::Invalid(_)),
+        "{e}"
+    );
+}
+
+#[test]
 fn mot_writes_the_documented_layout_with_nan_for_missing() {
     let mut out = Vec::new();
     mot::write(&sample(0), "walk_angles", &mut out).unwrap();

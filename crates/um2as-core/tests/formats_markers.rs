@@ -386,6 +386,27 @@ fn trc_without_blank_line_or_rows_and_with_a_bom_reads() {
 }
 
 #[test]
+fn a_rate_too_small_for_finite_times_still_round_trips() {
+    // At 1e-320 Hz the time of frame 1 is infinite: written as an empty field, which TRC
+    // ignores and CSV needs only to derive the rate.
+    let t = Trial::new(
+        vec!["a".into()],
+        1e-320,
+        LengthUnit::Metre,
+        vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+    )
+    .unwrap();
+    assert_same(&trc_round_trip(&t), &t);
+    let mut out = Vec::new();
+    csv_markers::write(&t, &mut out).unwrap();
+    let options = ReadOptions {
+        rate_hz: Some(1e-320),
+        unit: None,
+    };
+    assert_same(&csv_markers::parse(&out, &options).unwrap(), &t);
+}
+
+#[test]
 fn writers_refuse_labels_that_would_not_read_back() {
     for bad in ["", " a", "a\tb", "a\nb", "a,b", "a\"b"] {
         let t = Trial::new(

@@ -199,12 +199,19 @@ fn bulk_and_single_decompositions_agree() {
         let rots: Vec<Matrix3<f64>> = (0..64)
             .map(|k| {
                 let k = k as f64;
-                seq.matrix(EulerAngles::new(0.37 * k - 3.0, 0.05 * k - 1.4, 2.9 - 0.41 * k))
+                seq.matrix(EulerAngles::new(
+                    0.37 * k - 3.0,
+                    0.05 * k - 1.4,
+                    2.9 - 0.41 * k,
+                ))
             })
             .collect();
-        let cols: Vec<Vec<f64>> = (0..9).map(|e| rots.iter().map(|r| r[(e / 3, e % 3)]).collect()).collect();
+        let cols: Vec<Vec<f64>> = (0..9)
+            .map(|e| rots.iter().map(|r| r[(e / 3, e % 3)]).collect())
+            .collect();
         let m: [&[f64]; 9] = std::array::from_fn(|e| cols[e].as_slice());
-        let (mut a, mut b, mut c, mut lock) = (vec![0.0; 64], vec![0.0; 64], vec![0.0; 64], vec![false; 64]);
+        let (mut a, mut b, mut c, mut lock) =
+            (vec![0.0; 64], vec![0.0; 64], vec![0.0; 64], vec![false; 64]);
         seq.first_solutions(m, [&mut a, &mut b, &mut c], &mut lock);
         for (n, r) in rots.iter().enumerate() {
             let d = seq.solutions(r);
@@ -212,7 +219,11 @@ fn bulk_and_single_decompositions_agree() {
                 assert!(lock[n]);
                 continue;
             }
-            assert_eq!([a[n], b[n], c[n]].map(f64::to_bits), d.first.to_array().map(f64::to_bits), "{seq:?} {n}");
+            assert_eq!(
+                [a[n], b[n], c[n]].map(f64::to_bits),
+                d.first.to_array().map(f64::to_bits),
+                "{seq:?} {n}"
+            );
         }
     }
 }

@@ -80,10 +80,15 @@ pub fn write_trial(trial: &Trial, path: &Path, input: Option<&Path>) -> Result<(
     match ext.as_str() {
         "tdc" => write_atomically(path, input, |w| um2as_core::io::tdc::write(trial, w)),
         "trc" => {
-            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             write_atomically(path, input, |w| um2as_core::io::trc::write(trial, &name, w))
         }
-        "csv" => write_atomically(path, input, |w| um2as_core::io::csv_markers::write(trial, w)),
+        "csv" => write_atomically(path, input, |w| {
+            um2as_core::io::csv_markers::write(trial, w)
+        }),
         "c3d" => write_atomically(path, input, |w| {
             um2as_core::io::c3d::write(w, trial).map_err(|e| std::io::Error::other(e.to_string()))
         }),

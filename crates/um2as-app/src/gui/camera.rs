@@ -106,7 +106,7 @@ impl Anatomical {
         match self {
             Self::Frontal => "from the front",
             Self::Sagittal => "from the right",
-            Self::Horizontal => "from above, anterior up",
+            Self::Horizontal => "from above",
         }
     }
 

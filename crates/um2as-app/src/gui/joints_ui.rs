@@ -31,6 +31,8 @@ pub fn joints_ui(
     out: &mut Vec<Command>,
 ) {
     let mut close = false;
+    // The table scrolls so that the whole dialog fits the window.
+    let table_height = (ctx.content_rect().height() - 280.0).clamp(100.0, 420.0);
     egui::Window::new("Joints and frames").open(open).resizable(false).show(ctx, |ui| {
         model_ui(ui, view.model, out);
         if let Some(model) = view.model {
@@ -42,7 +44,7 @@ pub fn joints_ui(
                     out.push(Command::SetAllJoints(false));
                 }
             });
-            egui::ScrollArea::vertical().max_height(360.0).show(ui, |ui| table_ui(ui, model, &view, out));
+            egui::ScrollArea::vertical().max_height(table_height).show(ui, |ui| table_ui(ui, model, &view, out));
         } else {
             ui.label("No built-in model fits this trial's markers; choose one to see what is missing.");
         }

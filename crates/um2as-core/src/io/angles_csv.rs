@@ -58,8 +58,9 @@
 
 use super::csv_markers::rate_error;
 use super::text::{
-    Fields, FrameNumbers, TextError, TextErrorKind, exact_degrees, frame_index, infinite, lines,
-    push_number, push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
+    Fields, FrameNumbers, TextError, TextErrorKind, exact_degrees, frame_index, frame_u32,
+    infinite, lines, push_number, push_time, push_uint, rate_from_times, shorten, strip_bom, trim,
+    unwritable, writable_label,
 };
 use crate::angle_table::{AngleColumn, AngleTable, Flags};
 use crate::dofs::Dofs;
@@ -144,7 +145,7 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
     for row in 0..table.frames() {
         push_uint(&mut buf, first + row as u64);
         buf.push(b',');
-        push_number(&mut buf, table.time(row));
+        push_time(&mut buf, table.time(row));
         for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
             buf.push(b',');
             push_degrees(&mut buf, *a)?;
@@ -312,13 +313,17 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<AnglesCsv, AnglesCsv
         }
     }
     let (start_frame, rate_hz) = time_base(&times, &rows, options.rate_hz)?;
-    let first_frame = frames.first().map_or(Ok(1), |f| {
-        u32::try_from(start_frame).ok().and_then(|s| f.checked_sub(s)).ok_or_else(|| {
-            TextError::at_field(rows[0], 1, TextErrorKind::Invalid(format!(
-                "the first time is frame {start_frame} from the trial's start, but the frame number is only {f}"
-            )))
-        })
-    })?;
+    let first_frame = match frames.first() {
+        None => 1,
+        Some((f, line)) => {
+            let first = f.checked_sub(start_frame as u64).ok_or_else(|| {
+                TextError::at_field(line, 1, TextErrorKind::Invalid(format!(
+                    "the first time is frame {start_frame} from the trial's start, but the frame number is only {f}"
+                )))
+            })?;
+            frame_u32(first, line)?
+        }
+    };
     let columns = columns_from_ids(ids, &angles, &flags);
     Ok(AnglesCsv {
         table: AngleTable::from_parts(columns, start_frame, rate_hz, angles, flags),

@@ -46,7 +46,7 @@
 
 use super::text::{
     Fields, FrameNumbers, RateError, TextError, TextErrorKind, infinite, lines, push_number,
-    push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
+    push_time, push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -260,7 +260,8 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersErr
         Some(r) => r,
         None => rate_from_times(&times).map_err(|e| rate_error(e, &rows))?,
     };
-    Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(frames.first().unwrap_or(1)))
+    Ok(Trial::new(labels, rate_hz, unit, positions)?
+        .with_first_frame(frames.first_frame()?.unwrap_or(1)))
 }
 
 /// A [`RateError`] at the line of its row (`rows[k]` is row `k`'s line), in field 2 (`time`).
@@ -308,7 +309,7 @@ pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
     for f in 0..trial.frames() {
         push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
         buf.push(b',');
-        push_number(&mut buf, trial.time(f));
+        push_time(&mut buf, trial.time(f));
         for v in trial.frame(f) {
             buf.push(b',');
             if !v.is_nan() {

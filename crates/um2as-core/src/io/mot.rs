@@ -247,7 +247,8 @@ pub fn write(table: &AngleTable, name: &str, mut out: impl Write) -> std::io::Re
     }
     buf.push(b'\n');
     for row in 0..table.frames() {
-        push_number(&mut buf, table.time(row));
+        let t = table.time(row);
+        push_number(&mut buf, if t.is_finite() { t } else { f64::NAN });
         for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
             buf.push(b'\t');
             if a.is_nan() {

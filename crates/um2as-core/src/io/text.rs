@@ -446,33 +446,31 @@ pub(crate) fn as_whole(v: f64) -> Option<u64> {
     (v.is_finite() && v >= 0.0 && v == v.trunc() && v < 9_007_199_254_740_992.0).then_some(v as u64)
 }
 
-/// Checks a `frame` column: the first row gives the first frame number (a whole number that
-/// fits a `u32`); each further row must be the next number.
+/// Checks a `frame` column: the first row gives the first frame number (a whole number);
+/// each further row must be the next number.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct FrameNumbers {
-    first: Option<u32>,
+    /// The first row's number and line.
+    first: Option<(u64, usize)>,
     rows: u64,
 }
 
 impl FrameNumbers {
     /// Checks the frame number `v` of the next row, at `line` and `field`.
     pub(crate) fn check(&mut self, v: f64, line: usize, field: usize) -> Result<(), TextError> {
-        let expected = self.first.map(|f| u64::from(f) + self.rows);
+        let expected = self.first.map(|(f, _)| f + self.rows);
         let ok = match (as_whole(v), expected) {
-            (Some(n), None) => match u32::try_from(n) {
-                Ok(n) => {
-                    self.first = Some(n);
-                    true
-                }
-                Err(_) => false,
-            },
+            (Some(n), None) => {
+                self.first = Some((n, line));
+                true
+            }
             (Some(n), Some(e)) => n == e,
             (None, _) => false,
         };
         if !ok {
             let want = match expected {
                 Some(e) => format!("frame number {e} (one more than the row before)"),
-                None => "a whole frame number from 0 to 4294967295".to_owned(),
+                None => "a whole frame number".to_owned(),
             };
             let found = if v.is_nan() {
                 "an empty field".to_owned()
@@ -489,17 +487,48 @@ impl FrameNumbers {
         Ok(())
     }
 
-    /// The first row's frame number, once a row was checked.
-    pub(crate) fn first(&self) -> Option<u32> {
+    /// The first row's frame number and line, once a row was checked.
+    pub(crate) fn first(&self) -> Option<(u64, usize)> {
         self.first
+    }
+
+    /// The first row's frame number as a trial's first frame (1 without rows).
+    ///
+    /// # Errors
+    /// [`TextErrorKind::Invalid`] at the first row when its number does not fit a `u32`.
+    pub(crate) fn first_frame(&self) -> Result<Option<u32>, TextError> {
+        self.first.map(|(f, line)| frame_u32(f, line)).transpose()
     }
 }
 
+/// A frame number as a trial's `u32` first frame, or an error at `line`, field 1.
+pub(crate) fn frame_u32(frame: u64, line: usize) -> Result<u32, TextError> {
+    u32::try_from(frame).map_err(|_| {
+        TextError::at_field(
+            line,
+            1,
+            TextErrorKind::Invalid(format!(
+                "expected a first frame number from 0 to {}, found {frame}",
+                u32::MAX
+            )),
+        )
+    })
+}
+
 /// The frame index of the time `t0` at `rate` Hz: `t0 · rate` when it is within a hundredth
-/// of a whole number of frames from 0 to 4·10⁹.
+/// of a whole number of frames from 0 to 2^53.
 pub(crate) fn frame_index(t0: f64, rate: f64) -> Option<usize> {
     let s = (t0 * rate).round();
-    ((0.0..4e9).contains(&s) && (t0 * rate - s).abs() <= 0.01).then_some(s as usize)
+    ((0.0..9_007_199_254_740_992.0).contains(&s) && (t0 * rate - s).abs() <= 0.01)
+        .then_some(s as usize)
+}
+
+/// Appends a time in seconds: the shortest decimal, or nothing when the time is too large for
+/// an `f64` (a sample rate below about 1e-300 Hz), which no reader would take as a number.
+pub(crate) fn push_time(out: &mut Vec<u8>, t: f64) {
+    if t.is_finite() {
+        push_number(out, t);
+    }
 }
 
 /// Whether a label can be written as one field of a `sep`-separated header and read back the
@@ -688,5 +717,22 @@ mod tests {
             x *= 1.000_123_4;
         }
         assert!(exact_degrees(f64::NAN).is_nan());
+        // Random bit patterns over the whole range, subnormals included.
+        let mut bits = 0x2545_F491_4F6C_DD1D_u64;
+        for _ in 0..200_000 {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            let r = f64::from_bits(bits);
+            let d = exact_degrees(r);
+            if !r.is_finite() || !d.is_finite() {
+                continue;
+            }
+            let back = d.to_radians();
+            assert!(
+                back == r || back == r.next_up() || back == r.next_down(),
+                "{r:e}"
+            );
+        }
     }
 }

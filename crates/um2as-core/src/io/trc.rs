@@ -54,7 +54,7 @@
 
 use super::text::{
     Fields, FrameNumbers, TextError, TextErrorKind, as_whole, infinite, lines, parse_number,
-    push_number, push_uint, shorten, strip_bom, trim, unwritable, writable_label,
+    push_number, push_time, push_uint, shorten, strip_bom, trim, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -398,7 +398,7 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
         });
     }
     let trial = Trial::new(labels, head.rate_hz, head.unit, positions)?
-        .with_first_frame(frames.first().or(head.orig_start).unwrap_or(1));
+        .with_first_frame(frames.first_frame()?.or(head.orig_start).unwrap_or(1));
     Ok(TrcFile {
         trial,
         file_name,
@@ -463,7 +463,7 @@ pub fn write(trial: &Trial, file_name: &str, mut out: impl Write) -> std::io::Re
     for f in 0..trial.frames() {
         push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
         buf.push(b'\t');
-        push_number(&mut buf, trial.time(f));
+        push_time(&mut buf, trial.time(f));
         for v in trial.frame(f) {
             buf.push(b'\t');
             if !v.is_nan() {
