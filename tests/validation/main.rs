@@ -29,9 +29,8 @@ const PIXEL_PX: [f64; 5] = [0.1, 0.25, 0.5, 1.0, 2.0];
 
 /// The workspace's `docs/` folder.
 fn docs() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("docs")
+    let tests = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    tests.parent().unwrap_or(tests).join("docs")
 }
 
 #[allow(clippy::print_stdout)] // a report generator: it tells the user what it wrote

@@ -56,8 +56,8 @@ pub fn reading(studies: &[Study]) -> String {
     let mut s = format!(
         "### Reading\n\n\
          **The error SD grows linearly with the noise**: the log-log slopes lie between {lo:.2} and \
-         {hi:.2} in every study, so each table's last column (°/mm or °/px) is the whole story and \
-         scales to any noise level. **Its size follows the marker baselines.** An axis through two \
+         {hi:.2} in every study, so each table's last column (°/mm or °/px), times σ, gives the SD at \
+         any noise level. **Its size follows the marker baselines.** An axis through two \
          markers d apart, each with noise σ per coordinate, tilts by about σ·√2/d; a joint compares \
          two segments, another factor √2. The trunk units' {trunk_d:.0} mm pairs predict \
          {:.2}°/mm for C7-T1's φ and ψ (measured {:.2} and {:.2}); the limbs' {limb_d:.0} mm pairs \

@@ -108,13 +108,25 @@ pub fn section(studies: &[Study]) -> String {
             "no frame was near gimbal lock".to_owned()
         } else {
             format!(
-                "{} of {} joint-frames left out near gimbal lock",
-                study.left_out.0, study.left_out.1
+                "{} joint-frames left out near gimbal lock",
+                study.left_out.0
             )
         };
+        let top = study.levels.len() - 1;
+        let bias = study.mean[top]
+            .iter()
+            .flatten()
+            .fold(0f64, |m, b| m.max(b.abs()));
+        let ratio = bias / study.sd[top].iter().flatten().fold(0f64, |m, v| m.max(*v));
         s.push_str(&format!(
-            "\nLog-log slope of SD against σ: {lo:.3} … {hi:.3} over the 24 rotations; {left}.\n\n\
+            "\nLog-log slope of SD against σ: {lo:.3} … {hi:.3} over the 24 rotations; {left} \
+             (of {} joint-frames); the largest mean error (bias) at σ = {} {} is {bias:.3}°, \
+             {:.0} % of the largest SD.\n\n\
              ![{}](validation/{}.png)\n\n",
+            study.left_out.1,
+            study.levels[top],
+            study.source.unit(),
+            100.0 * ratio,
             study.source.label(),
             study.source.stem()
         ));

@@ -158,6 +158,21 @@ impl Run {
             .flat_map(|row| row.iter().flatten().copied())
     }
 
+    /// The largest |relative error|: (frame from 1, joint, rotation, relative error %).
+    pub fn worst(&self) -> (usize, usize, usize, f64) {
+        let mut w = (0, 0, 0, 0.0f64);
+        for (f, row) in self.rel.iter().enumerate() {
+            for (j, rots) in row.iter().enumerate() {
+                for (r, v) in rots.iter().enumerate() {
+                    if v.abs() > w.3.abs() {
+                        w = (f + 1, j, r, *v);
+                    }
+                }
+            }
+        }
+        w
+    }
+
     /// The relative error of joint `j`, rotation `r`, per frame (frame numbers from 1).
     pub fn series(&self, j: usize, r: usize) -> Vec<(f64, f64)> {
         self.rel

@@ -17,7 +17,7 @@ pub struct Trial {
 /// Why a trial could not be made.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TrialError {
-    /// The sample rate is not a positive finite number.
+    /// The sample rate is not a positive, finite, normal number (so that `1 / rate` is finite).
     #[error("sample rate must be positive and finite, got {0}")]
     BadRate(f64),
     /// The positions are not `frames × markers × 3` long.
@@ -48,7 +48,7 @@ impl Trial {
         unit: LengthUnit,
         positions: Vec<f64>,
     ) -> Result<Self, TrialError> {
-        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        if !(rate_hz.is_normal() && rate_hz > 0.0) {
             return Err(TrialError::BadRate(rate_hz));
         }
         if labels.is_empty() {

@@ -1,7 +1,8 @@
 //! No reader panics: arbitrary bytes, and random mutations of valid files (bytes replaced,
 //! inserted, deleted, the file cut short), for every text format of this crate's `io::trc`,
 //! `io::csv_markers`, `io::angles_csv` and `io::mot`. Readers return errors; the test only
-//! requires that they return.
+//! requires that they return. And whatever a reader accepts, its writer writes so that the
+//! reader gives it back (to the bit for markers, within one ulp for angles).
 
 use proptest::prelude::*;
 use um2as_core::angle_table::{AngleColumn, AngleTable, Flags};
@@ -117,6 +118,89 @@ fn read_all(bytes: &[u8]) -> usize {
     ok
 }
 
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+fn same_trial(a: &Trial, b: &Trial) {
+    assert_eq!(
+        (a.labels(), a.unit(), a.first_frame()),
+        (b.labels(), b.unit(), b.first_frame())
+    );
+    assert!(same(a.rate_hz(), b.rate_hz()));
+    assert_eq!(a.positions().len(), b.positions().len());
+    assert!(
+        a.positions()
+            .iter()
+            .zip(b.positions())
+            .all(|(x, y)| same(*x, *y))
+    );
+}
+
+fn same_table(a: &AngleTable, b: &AngleTable) {
+    let ids = |t: &AngleTable| t.columns.iter().map(|c| c.id.clone()).collect::<Vec<_>>();
+    assert_eq!((ids(a), a.start_frame), (ids(b), b.start_frame));
+    assert!(same(a.rate_hz, b.rate_hz));
+    assert_eq!(a.raw_angles().len(), b.raw_angles().len());
+    for (x, y) in a.raw_angles().iter().zip(b.raw_angles()) {
+        assert!(
+            same(*x, *y) || *y == x.next_up() || *y == x.next_down(),
+            "{x} vs {y}"
+        );
+    }
+}
+
+/// What each reader accepts, its writer writes back readably and the same.
+fn read_write_read(bytes: &[u8]) {
+    if let Ok(f) = trc::parse(bytes) {
+        let mut out = Vec::new();
+        if trc::write(&f.trial, "x.trc", &mut out).is_ok() {
+            let back = trc::parse(&out).unwrap();
+            same_trial(&f.trial, &back.trial);
+            assert!(back.warnings.is_empty());
+        }
+    }
+    for unit in [None, Some(LengthUnit::Metre)] {
+        let options = csv_markers::ReadOptions {
+            rate_hz: Some(100.0),
+            unit,
+        };
+        if let Ok(t) = csv_markers::parse(bytes, &options) {
+            let mut out = Vec::new();
+            if csv_markers::write(&t, &mut out).is_ok() {
+                same_trial(&t, &csv_markers::parse(&out, &options).unwrap());
+            }
+        }
+    }
+    for rate_hz in [None, Some(50.0)] {
+        if let Ok(f) = angles_csv::parse(bytes, &angles_csv::ReadOptions { rate_hz }) {
+            let mut out = Vec::new();
+            if angles_csv::write(&f.table, f.first_frame, &mut out).is_ok() {
+                let given = angles_csv::ReadOptions {
+                    rate_hz: Some(f.table.rate_hz),
+                };
+                let back = angles_csv::parse(&out, &given).unwrap();
+                same_table(&f.table, &back.table);
+                assert_eq!(
+                    (f.first_frame, f.table.raw_flags()),
+                    (back.first_frame, back.table.raw_flags())
+                );
+            }
+        }
+    }
+    if let Ok(t) = mot::parse(bytes).map(|s| s.to_angle_table(None)) {
+        let Ok(t) = t else { return };
+        let mut out = Vec::new();
+        if mot::write(&t, "x", &mut out).is_ok() {
+            let back = mot::parse(&out)
+                .unwrap()
+                .to_angle_table(Some(t.rate_hz))
+                .unwrap();
+            same_table(&t, &back);
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 enum Edit {
     Replace(usize, u8),
@@ -181,6 +265,11 @@ proptest! {
         let mut file = valid_files().swap_remove(which);
         file.extend_from_slice(junk.as_bytes());
         read_all(&file);
+    }
+
+    #[test]
+    fn what_reads_from_a_mutated_file_writes_back_the_same(which in 0usize..4, edits in edits()) {
+        read_write_read(&mutate(valid_files().swap_remove(which), &edits));
     }
 
     #[test]

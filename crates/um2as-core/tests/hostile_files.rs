@@ -208,31 +208,22 @@ fn tdc_binary_junk_in_the_rows_is_refused_at_its_line() {
     assert!(matches!(e.kind, TextErrorKind::NotANumber { .. }), "{e}");
 }
 
-/// FIXME(issue 7): the TDC reader keeps a marker that is missing in one or two coordinates;
-/// the `Trial` convention (and the TRC and CSV readers) make it missing in all three. Found by
-/// the `tdc` fuzz target.
+/// Issue 7 (found by the `tdc` fuzz target): a marker missing in one or two coordinates is
+/// missing in all three, as the `Trial` convention and the TRC and CSV readers have it.
 #[test]
-fn issue_7_tdc_keeps_partly_missing_markers() {
+fn issue_7_tdc_partly_missing_marker_is_missing() {
     let trial = tdc::parse(&tdc_with_rows("1\t0\t4\tNaN\t16\n")).unwrap();
-    let p = trial.position(0, 0);
-    assert_eq!((p[0], p[2]), (4.0, 16.0));
-    assert!(p[1].is_nan());
+    assert!(trial.position(0, 0).iter().all(|v| v.is_nan()));
 }
 
-/// FIXME(issue 7): a TDC file with a subnormal `rate_hz` is read, but the trial's times are
-/// then infinite, so `tdc::write` writes `inf` in the time column and its own file cannot be
-/// read back (data lost on a round trip). `rate_hz` should be refused when `1 / rate` overflows
-/// (or the writer should refuse such a trial).
+/// Issue 7: a subnormal `rate_hz` (whose frame times would be infinite, so that the file
+/// could not be written back) is refused at line 2, field 2.
 #[test]
-fn issue_7_tdc_subnormal_rate_writes_a_file_it_cannot_read() {
+fn issue_7_tdc_subnormal_rate_is_refused() {
     let text = TDC_HEAD.replace("rate_hz\t50", "rate_hz\t1e-310");
-    let trial = tdc::parse(&tdc_with_rows_in(&text, "1\t0\t1\t2\t3\n2\t0\t1\t2\t3\n")).unwrap();
-    assert!(trial.time(1).is_infinite());
-    let mut out = Vec::new();
-    tdc::write(&trial, &mut out).unwrap();
-    let e = tdc_err(&out);
-    assert_eq!(at(&e), (7, Some(2)));
-    assert!(not_a_number(&e, "inf"), "{e:?}");
+    let e = tdc_err(&tdc_with_rows_in(&text, "1\t0\t1\t2\t3\n"));
+    assert_eq!(at(&e), (2, Some(2)));
+    assert!(matches!(e.kind, TextErrorKind::Invalid(_)), "{e:?}");
 }
 
 fn tdc_with_rows_in(head: &str, rows: &str) -> Vec<u8> {
@@ -463,22 +454,13 @@ fn views_garbage_numbers_and_wrong_counts_are_refused() {
     assert!(field_count(&e, 4, 3), "{e:?}");
 }
 
-/// FIXME(issue 7): the views' rate is `1 / (t1 − t0)` of the first two rows, unchecked: a
-/// subnormal time step gives an infinite rate, and `write_views` then writes every time as 0,
-/// so the rate is lost on a round trip (read back as 1 Hz). Should be refused as invalid at
-/// line 3, field 2.
+/// Issue 7: a subnormal time step (an infinite rate, which would be lost on a round trip) is
+/// refused at line 3, field 2.
 #[test]
-fn issue_7_views_subnormal_time_step_gives_an_infinite_rate() {
-    let v = calib::parse_views(b"frame,time,a_u,a_v\n1,0,1,2\n2,1e-310,3,4\n").unwrap();
-    assert_eq!(v.rate_hz, f64::INFINITY);
-    let mut out = Vec::new();
-    calib::write_views(&v, &mut out).unwrap();
-    assert!(
-        out.ends_with(b"1,0,1,2\n2,0,3,4\n"),
-        "{}",
-        String::from_utf8_lossy(&out)
-    );
-    assert_eq!(calib::parse_views(&out).unwrap().rate_hz, 1.0);
+fn issue_7_views_subnormal_time_step_is_refused() {
+    let e = calib::parse_views(b"frame,time,a_u,a_v\n1,0,1,2\n2,1e-310,3,4\n").unwrap_err();
+    assert_eq!((e.line, e.field), (3, Some(2)));
+    assert!(matches!(e.kind, TextErrorKind::Invalid(_)), "{e:?}");
 }
 
 // ---------------------------------------------------------------------------------------- TRC
@@ -765,31 +747,17 @@ fn c3d_every_prefix_of_a_written_file_names_where_it_was_cut() {
     }
 }
 
-/// FIXME(issue 7): `c3d::write` accepts a coordinate beyond the `f32` range (here 1e39 mm, as
-/// the reader produces from an integer file with a huge `POINT:SCALE`), stores it as an
-/// infinity, and the file reads back with the whole marker missing (a `NonFiniteData`
-/// warning): data lost without an error. Found by the `c3d` fuzz target; the writer should
-/// refuse such a trial, as it refuses a rate it cannot represent.
+/// Issue 7 (found by the `c3d` fuzz target): `c3d::write` refuses a coordinate beyond the
+/// `f32` range (as the reader produces from an integer file with a huge `POINT:SCALE`) instead
+/// of storing an infinity that reads back as a missing marker.
 #[test]
-fn issue_7_c3d_writer_turns_coordinates_beyond_f32_into_missing_markers() {
+fn issue_7_c3d_writer_refuses_coordinates_beyond_f32() {
     let xyz = vec![2.5e38, 1e39, 3.0, 1.0, 2.0, 3.0];
-    let trial = Trial::new(
-        vec!["RASI".into(), "LASI".into()],
-        100.0,
-        LengthUnit::Millimetre,
-        xyz,
-    )
-    .unwrap();
+    let trial = Trial::new(vec!["RASI".into(), "LASI".into()], 100.0, LengthUnit::Millimetre, xyz).unwrap();
     let mut bytes = Vec::new();
-    c3d::write(&mut bytes, &trial).unwrap();
-    let back = c3d::parse(&bytes).unwrap();
-    assert!(back.trial.position(0, 0).iter().all(|v| v.is_nan()));
-    assert_eq!(back.trial.position(0, 1), [1.0, 2.0, 3.0]);
-    assert_eq!(
-        back.warnings,
-        vec![c3d::C3dWarning::NonFiniteData {
-            points: 1,
-            analog: 0
-        }]
+    let e = c3d::write(&mut bytes, &trial).unwrap_err();
+    assert!(
+        matches!(e, c3d::C3dWriteError::CoordinateNotRepresentable { frame: 0, marker: 0, value } if value == 1e39),
+        "{e:?}"
     );
 }

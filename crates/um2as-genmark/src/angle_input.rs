@@ -35,6 +35,7 @@ use um2as_core::model::builtin::THESIS_JOINTS;
 /// [`TextError`] at the first bad line or field.
 pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
     let mut it = lines(bytes).filter(|(_, l)| !trim(l).is_empty()).peekable();
+    // Lines split on ASCII white space only, as the writer writes them.
     let mut count = |what: &str| -> Result<usize, TextError> {
         let (n, l) = it.next().ok_or_else(|| {
             TextError::at(
@@ -71,9 +72,20 @@ pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
         {
             let (n, l) = it.next().unwrap_or((3, b""));
             let ids: Vec<String> = String::from_utf8_lossy(l)
-                .split_whitespace()
+                .split_ascii_whitespace()
                 .map(str::to_owned)
                 .collect();
+            // Joint ids are identifiers, so that a written file reads back the same.
+            let is_id = |s: &str| {
+                s.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+                    && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                    && !s.eq_ignore_ascii_case("nan")
+            };
+            if let Some(k) = ids.iter().position(|s| !is_id(s)) {
+                let expected = "a joint id (letters, digits, _)".into();
+                let kind = TextErrorKind::Header { expected, found: shorten(&ids[k]) };
+                return Err(TextError::at_field(n, k + 1, kind));
+            }
             if ids.len() != joints {
                 return Err(TextError::at(
                     n,
@@ -98,7 +110,8 @@ pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
             ));
         }
     };
-    let mut angles = Vec::with_capacity(frames.min(bytes.len()) * joints * 3);
+    // Bounded by the input: every angle takes at least two bytes of text.
+    let mut angles = Vec::with_capacity((frames * joints * 3).min(bytes.len() / 2));
     let mut seen = 0;
     for (n, l) in it {
         let fields: Vec<&[u8]> = l
@@ -183,4 +196,28 @@ fn push_degrees(buf: &mut Vec<u8>, radians: f64) {
         }
     }
     push_number(buf, d);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 7 (found by the `genmark_angles` fuzz target): an id line that is not made of
+    /// joint ids (here `nan` followed by a vertical tab) is refused, so no file is read that
+    /// would be written back differently.
+    #[test]
+    fn issue_7_joint_ids_must_be_identifiers() {
+        let e = parse(b"0\n1\nnan\x0b\n", 50.0).unwrap_err();
+        assert_eq!((e.line, e.field), (3, Some(1)), "{e}");
+    }
+
+    /// Issue 7: a file claiming 10^9 frames of 64 joints is refused after reading what it has,
+    /// without reserving memory for the claim (capacity is bounded by the input's size).
+    #[test]
+    fn issue_7_claimed_frames_do_not_reserve_memory() {
+        let ids: Vec<String> = (0..64).map(|k| format!("j{k}")).collect();
+        let text = format!("1000000000\n64\n{}\n", ids.join(" "));
+        let e = parse(text.as_bytes(), 50.0).unwrap_err();
+        assert!(e.to_string().contains("says 1000000000 frames but has 0"), "{e}");
+    }
 }

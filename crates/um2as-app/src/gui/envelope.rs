@@ -53,7 +53,7 @@ impl Envelope {
         self.len == 0
     }
 
-    /// Min and max over samples `range`: exact below [`BASE`] samples (read with `sample`),
+    /// Min and max over samples `range`: exact below 32 samples (read with `sample`),
     /// else over the blocks that cover it, which may reach up to a quarter of the range
     /// beyond either end (under a pixel when a column is the range).
     pub fn min_max(&self, range: Range<usize>, sample: &impl Fn(usize) -> f64) -> [f32; 2] {

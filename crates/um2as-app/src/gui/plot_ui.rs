@@ -141,7 +141,8 @@ fn joint_plot_ui(
         .include_x(view.x_of_row(0.0))
         .include_x(view.x_of_row(n.saturating_sub(1) as f64))
         .y_axis_label("deg")
-        .y_axis_min_width(30.0);
+        .y_axis_min_width(30.0)
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125));
     if last {
         plot = plot.x_axis_label(match view.settings.x_axis {
             XAxis::Frame => "frame",
@@ -202,6 +203,18 @@ fn joint_plot_ui(
         ));
     }
     response.inner
+}
+
+/// Grid steps of 1, 2 and 5 times a power of ten, the smallest at least the suggested one,
+/// so that small angle ranges get labelled ticks (powers of ten alone leave only the 0).
+fn steps_125(input: egui_plot::GridInput) -> [f64; 3] {
+    let base = input.base_step_size.max(1e-12);
+    let step = |k: i32| 10f64.powi(k.div_euclid(3)) * [1.0, 2.0, 5.0][k.rem_euclid(3) as usize];
+    let mut k = 3 * base.log10().floor() as i32;
+    while step(k) < base {
+        k += 1;
+    }
+    [step(k), step(k + 1), step(k + 2)]
 }
 
 fn spans(

@@ -266,6 +266,11 @@ pub fn parse_views(bytes: &[u8]) -> Result<Views, TextError> {
     } else {
         1.0
     };
+    if !(rate_hz.is_normal() && rate_hz > 0.0) {
+        let step = times[1] - times[0];
+        let kind = TextErrorKind::Invalid(format!("the time step {step} s gives no usable rate"));
+        return Err(TextError::at_field(3, 2, kind));
+    }
     Ok(Views {
         labels,
         rate_hz,

@@ -123,7 +123,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
     }
     let (n, rate) = header_value(&mut it, "rate_hz")?;
     let rate_hz = parse_number(rate.as_bytes())
-        .filter(|r| *r > 0.0)
+        .filter(|r| *r > 0.0 && r.is_normal())
         .ok_or_else(|| {
             TextError::at_field(
                 n,
@@ -199,6 +199,12 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
                 },
             )
             .into());
+        }
+    }
+    // A marker missing in any coordinate is missing in all three (the Trial convention).
+    for p in positions.chunks_exact_mut(3) {
+        if p.iter().any(|v| v.is_nan()) {
+            p.fill(f64::NAN);
         }
     }
     Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(first_frame))

@@ -229,6 +229,17 @@ pub enum C3dWriteError {
         /// The rate, Hz.
         rate: f64,
     },
+    /// A coordinate is finite but beyond the range of C3D's 32-bit floats: it would be stored
+    /// as an infinity and read back as a missing marker.
+    #[error("frame {frame} (0-based), marker {marker}: coordinate {value} is beyond the 32-bit float range of C3D")]
+    CoordinateNotRepresentable {
+        /// 0-based frame index.
+        frame: usize,
+        /// 0-based marker index.
+        marker: usize,
+        /// The coordinate.
+        value: f64,
+    },
     /// The analog data does not match the trial or C3D's limits.
     #[error("analog data cannot be written: {reason}")]
     BadAnalog {
