@@ -17,13 +17,16 @@ trap 'rm -rf "$WORK"' EXIT
 
 echo "== building (release)" >&2
 cargo build --release -p um2as-app --bin um2as >&2
-cargo bench -p um2as-app --bench cli_pipeline --no-run >&2
+# The bench executable, run directly below so that nothing is rebuilt between the steps.
+BENCH=$(cargo bench -p um2as-app --bench cli_pipeline --no-run --message-format=json |
+  sed -n 's/.*"executable":"\([^"]*cli_pipeline[^"]*\)".*/\1/p' | tail -n 1)
+[ -x "$BENCH" ] || { echo "perf.sh: the cli_pipeline bench was not built" >&2; exit 1; }
 
 echo "== bench: in-memory steps on $FRAMES frames" >&2
-cargo bench -q -p um2as-app --bench cli_pipeline -- --frames "$FRAMES" | tee "$WORK/bench.txt" | grep -v '^RESULT' >&2
+"$BENCH" --bench --frames "$FRAMES" | tee "$WORK/bench.txt" | grep -v '^RESULT' >&2
 
 echo "== generating the trial" >&2
-cargo bench -q -p um2as-app --bench cli_pipeline -- --frames "$FRAMES" --write-trial "$WORK/trial.csv" >"$WORK/gen.txt"
+"$BENCH" --bench --frames "$FRAMES" --write-trial "$WORK/trial.csv" >"$WORK/gen.txt"
 
 echo "== whole process: um2as angles trial.csv -o angles.csv" >&2
 /usr/bin/time -v target/release/um2as angles "$WORK/trial.csv" -o "$WORK/angles.csv" 2>"$WORK/time.txt"
@@ -117,7 +120,7 @@ machine class; "ratio" is um2as ÷ reference (higher is better; for times, refer
 | read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv") MB/s) | $est_parse |
 | analysis ($FRAMES × $joints joint-frames) | $est_analysis |
 | write the angle CSV ($(f "%.0f" "$angle_mb") MB) | $est_write |
-| the rest (file reading, allocation, page faults, fsync, rename) | $est_rest |
+| the rest: wall time minus the above (reading the file, page faults, fsync, rename; negative when the bench ran on a busier machine than the whole process) | $est_rest |
 
 Peak memory is reached while parsing: the command reads the whole CSV file into memory
 ($file_mb MiB) and the parser then fills the positions ($mem_mb MiB) beside it, so the peak is

@@ -385,25 +385,17 @@ fn trc_without_blank_line_or_rows_and_with_a_bom_reads() {
     );
 }
 
+/// Issue 7: a rate so small that frame times would be infinite (subnormal) makes no trial, so
+/// no writer can be handed a trial whose file would not read back.
 #[test]
-fn a_rate_too_small_for_finite_times_still_round_trips() {
-    // At 1e-320 Hz the time of frame 1 is infinite: written as an empty field, which TRC
-    // ignores and CSV needs only to derive the rate.
+fn a_rate_too_small_for_finite_times_is_refused() {
     let t = Trial::new(
         vec!["a".into()],
         1e-320,
         LengthUnit::Metre,
-        vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
-    )
-    .unwrap();
-    assert_same(&trc_round_trip(&t), &t);
-    let mut out = Vec::new();
-    csv_markers::write(&t, &mut out).unwrap();
-    let options = ReadOptions {
-        rate_hz: Some(1e-320),
-        unit: None,
-    };
-    assert_same(&csv_markers::parse(&out, &options).unwrap(), &t);
+        vec![1.0, 2.0, 3.0],
+    );
+    assert_eq!(t, Err(TrialError::BadRate(1e-320)));
 }
 
 #[test]

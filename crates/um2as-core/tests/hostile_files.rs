@@ -753,7 +753,13 @@ fn c3d_every_prefix_of_a_written_file_names_where_it_was_cut() {
 #[test]
 fn issue_7_c3d_writer_refuses_coordinates_beyond_f32() {
     let xyz = vec![2.5e38, 1e39, 3.0, 1.0, 2.0, 3.0];
-    let trial = Trial::new(vec!["RASI".into(), "LASI".into()], 100.0, LengthUnit::Millimetre, xyz).unwrap();
+    let trial = Trial::new(
+        vec!["RASI".into(), "LASI".into()],
+        100.0,
+        LengthUnit::Millimetre,
+        xyz,
+    )
+    .unwrap();
     let mut bytes = Vec::new();
     let e = c3d::write(&mut bytes, &trial).unwrap_err();
     assert!(

@@ -11,7 +11,10 @@ use um2as_core::units::LengthUnit;
 
 /// Places landmarks given in segment frames by segment rotations (origins at the lab origin,
 /// which does not change any angle).
-fn landmarks(parts: &[(nalgebra::Matrix3<f64>, &[(&str, [f64; 3])])]) -> Trial {
+/// Landmark labels and their positions in a segment frame.
+type Marks<'a> = &'a [(&'a str, [f64; 3])];
+
+fn landmarks(parts: &[(nalgebra::Matrix3<f64>, Marks<'_>)]) -> Trial {
     placed(
         &parts
             .iter()
@@ -21,7 +24,7 @@ fn landmarks(parts: &[(nalgebra::Matrix3<f64>, &[(&str, [f64; 3])])]) -> Trial {
 }
 
 /// Places landmarks given in segment frames by segment poses (rotation, origin).
-fn placed(parts: &[(nalgebra::Matrix3<f64>, Vector3<f64>, &[(&str, [f64; 3])])]) -> Trial {
+fn placed(parts: &[(nalgebra::Matrix3<f64>, Vector3<f64>, Marks<'_>)]) -> Trial {
     let mut labels = Vec::new();
     let mut xyz = Vec::new();
     for (r, o, marks) in parts {
@@ -202,6 +205,7 @@ fn metres_and_millimetres_give_equal_angles() {
 /// A real C3D trial through a marker-set file, end to end: Sample01's clusters give finite,
 /// smooth joint angles for every frame where the markers are present.
 #[test]
+#[allow(clippy::print_stderr)] // says why the test is skipped where ../shared is absent
 fn c3d_sample01_through_a_marker_set_file() {
     let dir = concat!(
         env!("CARGO_MANIFEST_DIR"),

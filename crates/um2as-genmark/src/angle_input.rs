@@ -83,7 +83,10 @@ pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
             };
             if let Some(k) = ids.iter().position(|s| !is_id(s)) {
                 let expected = "a joint id (letters, digits, _)".into();
-                let kind = TextErrorKind::Header { expected, found: shorten(&ids[k]) };
+                let kind = TextErrorKind::Header {
+                    expected,
+                    found: shorten(&ids[k]),
+                };
                 return Err(TextError::at_field(n, k + 1, kind));
             }
             if ids.len() != joints {
@@ -218,6 +221,9 @@ mod tests {
         let ids: Vec<String> = (0..64).map(|k| format!("j{k}")).collect();
         let text = format!("1000000000\n64\n{}\n", ids.join(" "));
         let e = parse(text.as_bytes(), 50.0).unwrap_err();
-        assert!(e.to_string().contains("says 1000000000 frames but has 0"), "{e}");
+        assert!(
+            e.to_string().contains("says 1000000000 frames but has 0"),
+            "{e}"
+        );
     }
 }

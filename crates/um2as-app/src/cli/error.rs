@@ -1,5 +1,5 @@
 //! Why a command failed. Every variant displays as one line that names the file concerned;
-//! [`super::exit_code`] maps them all to exit code 1 (bad input), clap's usage errors being 2.
+//! `CliError::exit_code` maps them all to exit code 1 (bad input), clap's usage errors being 2.
 
 use crate::files::FileError;
 use std::path::PathBuf;

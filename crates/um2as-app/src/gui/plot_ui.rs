@@ -142,7 +142,8 @@ fn joint_plot_ui(
         .include_x(view.x_of_row(n.saturating_sub(1) as f64))
         .y_axis_label("deg")
         .y_axis_min_width(30.0)
-        .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125));
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|g| grid_steps(&g, 80.0)))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(|g| grid_steps(&g, 28.0)));
     if last {
         plot = plot.x_axis_label(match view.settings.x_axis {
             XAxis::Frame => "frame",
@@ -205,16 +206,29 @@ fn joint_plot_ui(
     response.inner
 }
 
-/// Grid steps of 1, 2 and 5 times a power of ten, the smallest at least the suggested one,
-/// so that small angle ranges get labelled ticks (powers of ten alone leave only the 0).
-fn steps_125(input: egui_plot::GridInput) -> [f64; 3] {
-    let base = input.base_step_size.max(1e-12);
-    let step = |k: i32| 10f64.powi(k.div_euclid(3)) * [1.0, 2.0, 5.0][k.rem_euclid(3) as usize];
-    let mut k = 3 * base.log10().floor() as i32;
-    while step(k) < base {
-        k += 1;
-    }
-    [step(k), step(k + 1), step(k + 2)]
+/// The smallest of 1, 2 or 5 times a power of ten that is at least `x` (positive).
+fn nice_at_least(x: f64) -> f64 {
+    let p = 10f64.powf(x.max(1e-12).log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&s| s >= x * (1.0 - 1e-12))
+        .unwrap_or(10.0 * p)
+}
+
+/// Grid steps whose labelled one is 1, 2 or 5 times a power of ten, at least `spacing` points
+/// apart (egui_plot labels a step from about 20 points on y and 60 on x; with powers of ten
+/// alone a small range can be left with the 0 only): a finer step that divides it, it, and
+/// ten times it. egui_plot suggests steps 8 points apart.
+fn grid_steps(input: &egui_plot::GridInput, spacing: f64) -> [f64; 3] {
+    let label = nice_at_least(input.base_step_size * spacing / 8.0);
+    let mantissa = (label / 10f64.powf(label.log10().floor())).round();
+    let fine = if mantissa == 2.0 {
+        label / 2.0
+    } else {
+        label / 5.0
+    };
+    [fine, label, 10.0 * label]
 }
 
 fn spans(

@@ -12,7 +12,8 @@
 //!
 //! * `frame` is the trial's frame number of the row: `first_frame + start_frame + row`
 //!   ([`crate::trial::Trial::first_frame`], [`AngleTable::start_frame`]).
-//! * `time` is [`AngleTable::time`], seconds from the trial's first frame.
+//! * `time` is [`AngleTable::time`], seconds from the trial's first frame (empty where it is
+//!   too large for an `f64`).
 //! * Then `<joint>_phi`, `<joint>_theta`, `<joint>_psi` for each joint in the table's column
 //!   order (the joint id is [`AngleColumn::id`], e.g. `knee` or `left_knee`), in **degrees**:
 //!   the first, second and third rotation of the joint's sequence (see the crate's

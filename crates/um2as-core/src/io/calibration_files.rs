@@ -240,7 +240,8 @@ pub fn parse_views(bytes: &[u8]) -> Result<Views, TextError> {
             },
         )
     };
-    if cols.len() < 4 || cols[0] != b"frame" || cols[1] != b"time" || !cols.len().is_multiple_of(2) {
+    if cols.len() < 4 || cols[0] != b"frame" || cols[1] != b"time" || !cols.len().is_multiple_of(2)
+    {
         return Err(bad());
     }
     let mut labels = Vec::new();

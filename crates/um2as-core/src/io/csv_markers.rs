@@ -10,7 +10,8 @@
 //!
 //! * Column 1 is `frame`, the frame number: consecutive, the first row's gives
 //!   [`Trial::first_frame`] (1 in a file without rows).
-//! * Column 2 is `time`, in seconds from the first frame.
+//! * Column 2 is `time`, in seconds from the first frame (written empty where it is too
+//!   large for an `f64`, at sample rates below about 1e-300 Hz).
 //! * Then three columns per marker, in order: `<label>_x_<unit>`, `<label>_y_<unit>`,
 //!   `<label>_z_<unit>`, with one unit, `mm` or `m`, for the whole file. Reading also accepts
 //!   `<label>.x` for `<label>_x`, upper-case axis letters, header fields in double quotes, and

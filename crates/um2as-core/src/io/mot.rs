@@ -19,7 +19,8 @@
 //!   `inDegrees=yes`.
 //! * The next line is the tab-separated column labels: `time`, then `<joint>_phi`,
 //!   `<joint>_theta`, `<joint>_psi` per joint ([`crate::angle_table::AngleColumn::id`]).
-//! * Each further line is one frame: the time ([`AngleTable::time`], seconds) and the angles
+//! * Each further line is one frame: the time ([`AngleTable::time`], seconds; `NaN` where it
+//!   is too large for an `f64`) and the angles
 //!   in degrees, tab-separated, each the shortest decimal that reads back to the same `f64`
 //!   (chosen as in [`super::angles_csv`] so that radians come back to the last bit where
 //!   degrees allow).

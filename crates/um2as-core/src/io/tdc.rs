@@ -212,7 +212,11 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
 
 fn header_labels(head: &str, n: usize) -> Result<Vec<String>, TextError> {
     let cols: Vec<&str> = head.split('\t').map(str::trim).collect();
-    if cols.len() < 5 || cols[0] != "frame" || cols[1] != "time" || !(cols.len() - 2).is_multiple_of(3) {
+    if cols.len() < 5
+        || cols[0] != "frame"
+        || cols[1] != "time"
+        || !(cols.len() - 2).is_multiple_of(3)
+    {
         return Err(TextError::at(
             n,
             TextErrorKind::Header {

@@ -574,15 +574,14 @@ mod tests {
             0.1,
             1.0 / 3.0,
             1e-300,
-            123456789.123456789,
+            123_456_789.123_456_79,
             1e20,
         ] {
             let mut out = Vec::new();
             push_number(&mut out, v);
             let back = parse_number(&out).unwrap();
-            assert_eq!(
+            assert!(
                 back.to_bits() == v.to_bits() || (v == 0.0 && back == 0.0),
-                true,
                 "{v}"
             );
         }

@@ -26,7 +26,8 @@
 //!   frame number, time (seconds), then x, y, z per marker. Frame numbers must be consecutive;
 //!   the first gives [`Trial::first_frame`] (in a file without rows, `OrigDataStartFrame` does,
 //!   else 1). The time column must hold numbers but the trial's
-//!   times come from `DataRate`. Rows may end in extra empty fields (trailing tabs are common).
+//!   times come from `DataRate` (a time too large for an `f64`, at rates below about 1e-300 Hz,
+//!   is written empty). Rows may end in extra empty fields (trailing tabs are common).
 //! * A missing marker is empty fields (or `NaN`). A marker with any coordinate missing is read
 //!   as missing in all three, the [`Trial`] convention (OpenSim does the same).
 //! * A `NumFrames` that disagrees with the rows is not an error: the rows win and

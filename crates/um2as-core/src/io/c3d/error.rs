@@ -231,7 +231,9 @@ pub enum C3dWriteError {
     },
     /// A coordinate is finite but beyond the range of C3D's 32-bit floats: it would be stored
     /// as an infinity and read back as a missing marker.
-    #[error("frame {frame} (0-based), marker {marker}: coordinate {value} is beyond the 32-bit float range of C3D")]
+    #[error(
+        "frame {frame} (0-based), marker {marker}: coordinate {value} is beyond the 32-bit float range of C3D"
+    )]
     CoordinateNotRepresentable {
         /// 0-based frame index.
         frame: usize,

@@ -460,9 +460,17 @@ fn write_data(
     const FLUSH: usize = 1 << 16;
     let mut buf: Vec<u8> = Vec::with_capacity(FLUSH + 16 * (trial.markers() + analog_per_frame));
     let mut total = 0usize;
-    if let Some(k) = trial.positions().iter().position(|v| v.is_finite() && v.abs() > f64::from(f32::MAX)) {
+    if let Some(k) = trial
+        .positions()
+        .iter()
+        .position(|v| v.is_finite() && v.abs() > f64::from(f32::MAX))
+    {
         let m = trial.markers();
-        return Err(C3dWriteError::CoordinateNotRepresentable { frame: k / (3 * m), marker: (k / 3) % m, value: trial.positions()[k] });
+        return Err(C3dWriteError::CoordinateNotRepresentable {
+            frame: k / (3 * m),
+            marker: (k / 3) % m,
+            value: trial.positions()[k],
+        });
     }
     for f in 0..trial.frames() {
         for p in trial.frame(f).chunks_exact(3) {
