@@ -44,12 +44,8 @@ pub fn check_trial(t: &Trial) {
     }
 }
 
-/// The invariants of any trial a reader returns, except the all-or-none NaN convention.
-///
-/// FIXME(issue 7): the TDC reader keeps a marker missing in one or two coordinates
-/// (`1<TAB>0<TAB>4<TAB>NaN<TAB>16`) where the TRC and CSV readers make it missing in all three
-/// (`hostile_files.rs`, `issue_7_tdc_keeps_partly_missing_markers`); until the lead decides,
-/// the TDC target checks the rest.
+/// The invariants of any trial a reader returns, except the all-or-none NaN convention (every
+/// reader now keeps that one too: issue 7's `issue_7_tdc_partly_missing_marker_is_missing`).
 pub fn check_trial_lengths(t: &Trial) {
     let (frames, markers) = (t.frames(), t.markers());
     assert!(markers > 0, "a trial without markers");
@@ -121,7 +117,7 @@ pub fn assert_same_table(a: &AngleTable, b: &AngleTable) {
 /// TDC: lossless, so a trial read is written and read back to the bit.
 pub fn check_tdc(bytes: &[u8]) {
     let Ok(trial) = tdc::parse(bytes) else { return };
-    check_trial_lengths(&trial);
+    check_trial(&trial);
     let mut out = Vec::new();
     tdc::write(&trial, &mut out).expect("writing to a Vec");
     let back = tdc::parse(&out).unwrap_or_else(|e| panic!("TDC written is unreadable: {e}"));
@@ -231,12 +227,6 @@ pub fn check_genmark_angles(bytes: &[u8]) {
         m.joints.len()
     );
     assert_eq!(m.angles.len() % (3 * m.joints.len()), 0, "angles length");
-    if m.joints.iter().any(|j| j.eq_ignore_ascii_case("nan")) {
-        // FIXME(issue 7): a joint id `nan` (read from `0\n1\nnan\x0b\n`: `\x0b` is not ASCII
-        // white space, so the line is not the NaN row it would be) is written as the line
-        // `nan`, which reads back as a data row: the writer's file is unreadable.
-        return;
-    }
     let mut out = Vec::new();
     um2as_genmark::angle_input::write(&m, &mut out).expect("writing to a Vec");
     let back = um2as_genmark::angle_input::parse(&out, 50.0)
@@ -282,13 +272,6 @@ pub fn check_c3d(bytes: &[u8]) {
         .zip(b.positions().chunks_exact(3))
     {
         let want: Vec<f64> = p.iter().map(|x| f64::from(*x as f32)).collect();
-        if want.iter().any(|w| w.is_infinite()) {
-            // FIXME(issue 7): `c3d::write` stores a coordinate beyond the f32 range as an
-            // infinity, which reads back as a missing marker (with `NonFiniteData`), instead
-            // of refusing the trial (`hostile_files.rs`,
-            // `issue_7_c3d_writer_turns_coordinates_beyond_f32_into_missing_markers`).
-            continue;
-        }
         assert!(all_same(&want, q), "marker {p:?} came back as {q:?}");
     }
 }

@@ -114,7 +114,7 @@ pub fn parse(bytes: &[u8], rate_hz: f64) -> Result<Motion, TextError> {
         }
     };
     // Bounded by the input: every angle takes at least two bytes of text.
-    let mut angles = Vec::with_capacity((frames * joints * 3).min(bytes.len() / 2));
+    let mut angles = Vec::with_capacity(frames.saturating_mul(3 * joints).min(bytes.len() / 2));
     let mut seen = 0;
     for (n, l) in it {
         let fields: Vec<&[u8]> = l
@@ -225,5 +225,8 @@ mod tests {
             e.to_string().contains("says 1000000000 frames but has 0"),
             "{e}"
         );
+        // Found by the fuzz target: a frame count near u64::MAX must not overflow either.
+        let e = parse(b"11111111111111191111 \n1", 50.0).unwrap_err();
+        assert!(e.to_string().contains("but has 0"), "{e}");
     }
 }
