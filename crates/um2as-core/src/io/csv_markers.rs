@@ -46,8 +46,8 @@
 //! ```
 
 use super::text::{
-    Fields, FrameNumbers, RateError, TextError, TextErrorKind, infinite, lines, push_number,
-    push_time, push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
+    Fields, FrameNumbers, RateError, TextError, TextErrorKind, infinite, lines, rate_from_times,
+    shorten, strip_bom, trim, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -291,7 +291,7 @@ pub(crate) fn rate_error(e: RateError, rows: &[usize]) -> TextError {
 /// The writer's I/O errors, and [`std::io::ErrorKind::InvalidInput`] (before anything is
 /// written) for a label that would not read back the same (empty, surrounding white space, a
 /// comma, a quote or a line break) or an infinite coordinate.
-pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
+pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
     if let Some(l) = trial.labels().iter().find(|l| !writable_label(l, b',')) {
         return Err(unwritable("the marker label", l));
     }
@@ -307,21 +307,5 @@ pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
         }
     }
     buf.push(b'\n');
-    for f in 0..trial.frames() {
-        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
-        buf.push(b',');
-        push_time(&mut buf, trial.time(f));
-        for v in trial.frame(f) {
-            buf.push(b',');
-            if !v.is_nan() {
-                push_number(&mut buf, *v);
-            }
-        }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+    super::text::write_marker_rows(trial, b',', buf, out)
 }

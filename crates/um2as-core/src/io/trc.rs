@@ -55,7 +55,7 @@
 
 use super::text::{
     Fields, FrameNumbers, TextError, TextErrorKind, as_whole, infinite, lines, parse_number,
-    push_number, push_time, push_uint, shorten, strip_bom, trim, unwritable, writable_label,
+    push_number, push_uint, shorten, strip_bom, trim, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -414,7 +414,7 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
 /// The writer's I/O errors, and [`std::io::ErrorKind::InvalidInput`] (before anything is
 /// written) for a label or file name that would not read back the same (empty, surrounding
 /// white space, a tab, a quote or a line break) or an infinite coordinate.
-pub fn write(trial: &Trial, file_name: &str, mut out: impl Write) -> std::io::Result<()> {
+pub fn write(trial: &Trial, file_name: &str, out: impl Write) -> std::io::Result<()> {
     if let Some(l) = trial.labels().iter().find(|l| !writable_label(l, b'\t')) {
         return Err(unwritable("the marker label", l));
     }
@@ -461,21 +461,5 @@ pub fn write(trial: &Trial, file_name: &str, mut out: impl Write) -> std::io::Re
         }
     }
     buf.extend_from_slice(b"\n\n");
-    for f in 0..trial.frames() {
-        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
-        buf.push(b'\t');
-        push_time(&mut buf, trial.time(f));
-        for v in trial.frame(f) {
-            buf.push(b'\t');
-            if !v.is_nan() {
-                push_number(&mut buf, *v);
-            }
-        }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+    super::text::write_marker_rows(trial, b'\t', buf, out)
 }
