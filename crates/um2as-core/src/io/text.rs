@@ -560,6 +560,34 @@ pub(crate) fn infinite(what: &str) -> std::io::Error {
     )
 }
 
+/// Writes a trial's rows after a header already in `buf`: frame number, time, then every
+/// coordinate (a missing one as an empty field), separated by `sep`, flushed in 64 KiB chunks.
+/// The row layout that TRC and marker CSV share.
+pub(crate) fn write_marker_rows(
+    trial: &crate::trial::Trial,
+    sep: u8,
+    mut buf: Vec<u8>,
+    mut out: impl std::io::Write,
+) -> std::io::Result<()> {
+    for f in 0..trial.frames() {
+        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
+        buf.push(sep);
+        push_time(&mut buf, trial.time(f));
+        for v in trial.frame(f) {
+            buf.push(sep);
+            if !v.is_nan() {
+                push_number(&mut buf, *v);
+            }
+        }
+        buf.push(b'\n');
+        if buf.len() > 1 << 16 {
+            out.write_all(&buf)?;
+            buf.clear();
+        }
+    }
+    out.write_all(&buf)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -734,32 +762,4 @@ mod tests {
             );
         }
     }
-}
-
-/// Writes a trial's rows after a header already in `buf`: frame number, time, then every
-/// coordinate (a missing one as an empty field), separated by `sep`, flushed in 64 KiB chunks.
-/// The row layout that TRC and marker CSV share.
-pub(crate) fn write_marker_rows(
-    trial: &crate::trial::Trial,
-    sep: u8,
-    mut buf: Vec<u8>,
-    mut out: impl std::io::Write,
-) -> std::io::Result<()> {
-    for f in 0..trial.frames() {
-        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
-        buf.push(sep);
-        push_time(&mut buf, trial.time(f));
-        for v in trial.frame(f) {
-            buf.push(sep);
-            if !v.is_nan() {
-                push_number(&mut buf, *v);
-            }
-        }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
 }
