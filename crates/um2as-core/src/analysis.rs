@@ -1,13 +1,17 @@
 //! The one analysis entry point: a trial, a model and a selection give an angle table.
 
-use crate::angle_table::{AngleColumn, AngleTable, Flags};
+use crate::angle_table::{AngleColumn, AngleTable};
 use crate::continuity::Tracker;
 use crate::dofs::{Dofs, DofsError};
-use crate::frame::{DefinitionError, FrameError, ResolvedFrame};
+use crate::frame::{DefinitionError, ResolvedFrame};
 use crate::model::{BodyModel, LAB};
 use crate::trial::Trial;
-use nalgebra::Matrix3;
 use std::ops::Range;
+
+mod engine;
+#[doc(hidden)]
+pub use engine::Vectors;
+use engine::{PlannedJoint, Threads};
 
 /// Which joints, which of their rotations, and which frames to analyse.
 #[derive(Clone, Debug, PartialEq)]
@@ -92,17 +96,6 @@ pub enum AnalysisError {
     NothingSelected,
 }
 
-struct PlannedJoint {
-    sequence: crate::euler::Sequence,
-    proximal: Option<usize>,
-    distal: usize,
-    tracker: Tracker,
-    signs: [f64; 3],
-}
-
-/// Frames built per pass; the buffers are allocated once per analysis, never per frame.
-const CHUNK: usize = 512;
-
 /// Computes the selected joint angles of a trial (eq. 3.21 and §3.4).
 ///
 /// For every frame, each segment's pose is built from its markers, each joint's relative
@@ -137,6 +130,69 @@ pub fn analyse(
     trial: &Trial,
     model: &BodyModel,
     selection: &Selection,
+) -> Result<AngleTable, AnalysisError> {
+    analyse_with(trial, model, selection, Vectors::Detect, Threads::One)
+}
+
+/// [`analyse`] on every thread of the current rayon pool (all cores unless the caller
+/// [installs](https://docs.rs/rayon/latest/rayon/struct.ThreadPool.html#method.install) a
+/// smaller pool): frame chunks in parallel, then each joint's continuity pass in parallel. The
+/// result is the same, to the last bit, as [`analyse`]'s.
+///
+/// ```
+/// use um2as_core::analysis::{analyse, analyse_parallel, Selection};
+/// use um2as_core::model::builtin;
+/// use um2as_core::{trial::Trial, units::LengthUnit};
+/// let model = builtin::thesis();
+/// let labels: Vec<String> = ["head", "thorax"]
+///     .iter()
+///     .flat_map(|s| ["front", "back", "y"].map(|m| format!("{s}_{m}")))
+///     .collect();
+/// let mut xyz = Vec::new();
+/// for f in 0..3000 {
+///     // The head turned about z by f mrad over a still thorax.
+///     let (c, s) = ((f as f64 * 1e-3).cos(), (f as f64 * 1e-3).sin());
+///     xyz.extend([50.0 * c, 50.0 * s, 0.0, -50.0 * c, -50.0 * s, 0.0, -80.0 * s, 80.0 * c, 0.0]);
+///     xyz.extend([50.0, 0.0, 0.0, -50.0, 0.0, 0.0, 0.0, 80.0, 0.0]);
+/// }
+/// let trial = Trial::new(labels, 100.0, LengthUnit::Millimetre, xyz).unwrap();
+/// let sel = Selection::joints(&model, &["c7_t1"]);
+/// let all = analyse_parallel(&trial, &model, &sel).unwrap();
+/// assert!((all.angles(2999, 0).phi - 2.999).abs() < 1e-12);
+/// let one = analyse(&trial, &model, &sel).unwrap();
+/// assert!(one.raw_angles().iter().zip(all.raw_angles()).all(|(a, b)| a.to_bits() == b.to_bits()));
+/// ```
+///
+/// # Errors
+/// As [`analyse`].
+pub fn analyse_parallel(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+) -> Result<AngleTable, AnalysisError> {
+    analyse_with(trial, model, selection, Vectors::Detect, Threads::Pool)
+}
+
+/// [`analyse`] with the bulk loops compiled for the target's baseline instructions only, for
+/// tests that the vector paths give the same bits.
+///
+/// # Errors
+/// As [`analyse`].
+#[doc(hidden)]
+pub fn analyse_portable(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+) -> Result<AngleTable, AnalysisError> {
+    analyse_with(trial, model, selection, Vectors::Portable, Threads::One)
+}
+
+fn analyse_with(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+    vectors: Vectors,
+    threads: Threads,
 ) -> Result<AngleTable, AnalysisError> {
     if selection.joints.is_empty() {
         return Err(AnalysisError::NothingSelected);
@@ -207,156 +263,14 @@ pub fn analyse(
         });
     }
     let mut table = AngleTable::with_capacity(columns, range.start, trial.rate_hz(), range.len());
-    let mut work = Work::new(resolved.len());
-    let mut start = range.start;
-    while start < range.end {
-        let end = (start + CHUNK).min(range.end);
-        work.build_segments(trial, &resolved, start..end);
-        let row0 = table.flags.len() / planned.len();
-        let rows = row0 + (end - start);
-        table.angles.resize(3 * rows * planned.len(), f64::NAN);
-        table.flags.resize(rows * planned.len(), Flags::NONE);
-        let joints = planned.len();
-        for (jn, pj) in planned.iter_mut().enumerate() {
-            work.joint(pj, end - start, &mut table, |t| (row0 + t) * joints + jn);
-        }
-        start = end;
-    }
+    engine::run(
+        trial,
+        &resolved,
+        &mut planned,
+        range,
+        &mut table,
+        vectors,
+        threads,
+    );
     Ok(table)
-}
-
-/// Buffers of one chunk, allocated once per analysis: segment rotations and joint rotations in
-/// structure-of-arrays layout (`[element][frame]`), so the per-element loops vectorise.
-struct Work {
-    /// Per segment: 9 elements × CHUNK frames, row-major elements.
-    segments: Vec<Vec<f64>>,
-    /// Per segment and frame: why the frame could not be built.
-    errors: Vec<Vec<Option<FrameError>>>,
-    /// The joint rotation `B`, 9 × CHUNK.
-    b: Vec<f64>,
-    /// Principal angles, 3 × CHUNK.
-    angles: Vec<f64>,
-    lock: Vec<bool>,
-}
-
-impl Work {
-    fn new(segments: usize) -> Self {
-        Self {
-            segments: vec![vec![0.0; 9 * CHUNK]; segments],
-            errors: vec![vec![None; CHUNK]; segments],
-            b: vec![0.0; 9 * CHUNK],
-            angles: vec![0.0; 3 * CHUNK],
-            lock: vec![false; CHUNK],
-        }
-    }
-
-    fn build_segments(&mut self, trial: &Trial, resolved: &[ResolvedFrame], frames: Range<usize>) {
-        for (s, r) in resolved.iter().enumerate() {
-            let (rot, err) = (&mut self.segments[s], &mut self.errors[s]);
-            for (k, f) in frames.clone().enumerate() {
-                match r.build(trial.frame(f)) {
-                    Ok(p) => {
-                        for e in 0..9 {
-                            rot[e * CHUNK + k] = p.rotation[(e / 3, e % 3)];
-                        }
-                        err[k] = None;
-                    }
-                    Err(e) => err[k] = Some(e),
-                }
-            }
-        }
-    }
-
-    /// One joint over the chunk's `n` frames: `B = Pᵀ·D` for every frame, the principal
-    /// solutions in bulk, then the sequential continuity choice.
-    /// `slot(t)` is the index in the table's frame-major (frame, joint) order of chunk frame `t`.
-    fn joint(
-        &mut self,
-        pj: &mut PlannedJoint,
-        n: usize,
-        table: &mut AngleTable,
-        slot: impl Fn(usize) -> usize,
-    ) {
-        let d = &self.segments[pj.distal];
-        match pj.proximal {
-            Some(p) => {
-                let p = &self.segments[p];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        let out = &mut self.b[(3 * r + c) * CHUNK..][..n];
-                        let (p0, p1, p2) = (
-                            &p[r * CHUNK..][..n],
-                            &p[(3 + r) * CHUNK..][..n],
-                            &p[(6 + r) * CHUNK..][..n],
-                        );
-                        let (d0, d1, d2) = (
-                            &d[c * CHUNK..][..n],
-                            &d[(3 + c) * CHUNK..][..n],
-                            &d[(6 + c) * CHUNK..][..n],
-                        );
-                        for t in 0..n {
-                            out[t] = p0[t] * d0[t] + p1[t] * d1[t] + p2[t] * d2[t];
-                        }
-                    }
-                }
-            }
-            None => self.b[..9 * CHUNK].copy_from_slice(&d[..9 * CHUNK]),
-        }
-        let full = pj.tracker.is_full();
-        if full {
-            let m: [&[f64]; 9] = std::array::from_fn(|e| &self.b[e * CHUNK..][..n]);
-            let (phi, rest) = self.angles.split_at_mut(CHUNK);
-            let (theta, psi) = rest.split_at_mut(CHUNK);
-            pj.sequence
-                .first_solutions(m, [phi, theta, psi], &mut self.lock[..n]);
-        }
-        for t in 0..n {
-            let failed = pj
-                .proximal
-                .and_then(|p| self.errors[p][t])
-                .or(self.errors[pj.distal][t]);
-            let at = slot(t);
-            if let Some(e) = failed {
-                pj.tracker.gap();
-                table.angles[3 * at..3 * at + 3].fill(f64::NAN);
-                table.flags[at] = flag_of(e);
-                continue;
-            }
-            let r = Matrix3::from_fn(|row, col| self.b[(3 * row + col) * CHUNK + t]);
-            let tr = if full {
-                let first = [
-                    self.angles[t],
-                    self.angles[CHUNK + t],
-                    self.angles[2 * CHUNK + t],
-                ];
-                pj.tracker.choose(first, self.lock[t], &r)
-            } else {
-                pj.tracker.next(&r)
-            };
-            let a = tr.angles.to_array();
-            for ((out, a), sign) in table.angles[3 * at..3 * at + 3]
-                .iter_mut()
-                .zip(a)
-                .zip(pj.signs)
-            {
-                *out = a * sign;
-            }
-            let mut fl = Flags::NONE;
-            if tr.gimbal_lock {
-                fl = fl.with(Flags::GIMBAL_LOCK);
-            }
-            if tr.near_lock {
-                fl = fl.with(Flags::NEAR_GIMBAL_LOCK);
-            }
-            table.flags[at] = fl;
-        }
-    }
-}
-
-fn flag_of(e: FrameError) -> Flags {
-    match e {
-        FrameError::MissingMarker { .. } => Flags::MISSING_MARKER,
-        FrameError::Coincident => Flags::COINCIDENT,
-        FrameError::Collinear => Flags::COLLINEAR,
-    }
 }

@@ -13,7 +13,10 @@
 use crate::dofs::Dofs;
 use crate::euler::{EulerAngles, Sequence, wrap};
 use nalgebra::Matrix3;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+mod run;
+pub(crate) use run::{GIMBAL_LOCK, NEAR_LOCK, Run, prepass};
 
 /// Frames closer than this to gimbal lock are flagged as [`Tracked::near_lock`]: there, an
 /// error of δ in the rotation becomes an error of about δ / sin(5°) ≈ 11·δ in φ and ψ.
@@ -103,8 +106,17 @@ impl Tracker {
     /// whether it is at gimbal lock; `r` is used only at gimbal lock. For a full (3-rotation)
     /// tracker; same result as [`Tracker::next`].
     pub fn choose(&mut self, first: [f64; 3], gimbal_lock: bool, r: &Matrix3<f64>) -> Tracked {
+        self.choose_with(first, gimbal_lock, || *r)
+    }
+
+    /// [`Tracker::choose`] with the rotation made only when it is needed (at gimbal lock).
+    pub(crate) fn choose_with(
+        &mut self,
+        first: [f64; 3],
+        gimbal_lock: bool,
+        r: impl FnOnce() -> Matrix3<f64>,
+    ) -> Tracked {
         let seq = self.sequence;
-        let prediction = self.prediction();
         let (angles, lock) = match (self.prev, gimbal_lock) {
             (None, false) if self.middle_negative && seq.is_proper_euler() && first[1] > 0.0 => {
                 let two = seq.second_solution(first);
@@ -113,24 +125,27 @@ impl Tracker {
             (None, false) => (first, false),
             (Some(prev), false) => {
                 let one = unwrap_all(first, prev);
-                let two = unwrap_all(seq.second_solution(first), prev);
-                let pick = if distance(one, prev) <= distance(two, prev) {
-                    one
+                let d1 = distance(one, prev);
+                // The other solution is half a turn away in the first and third angles, so
+                // at least (π − |Δφ|)² + (π − |Δψ|)² away from `prev`: when that clearly
+                // exceeds `d1`, `one` is the pick without computing the other.
+                let (dphi, dpsi) = ((one[0] - prev[0]).abs(), (one[2] - prev[2]).abs());
+                let far = (PI - dphi).powi(2) + (PI - dpsi).powi(2);
+                if dphi <= PI && dpsi <= PI && far > d1 + 1e-9 {
+                    (one, false)
                 } else {
-                    two
-                };
-                (pick, false)
+                    let two = unwrap_all(seq.second_solution(first), prev);
+                    let pick = if d1 <= distance(two, prev) { one } else { two };
+                    (pick, false)
+                }
             }
             (_, true) => {
-                let theta = seq.solutions(r).first.theta;
-                (self.split_at_lock(r, theta, prediction), true)
+                let r = r();
+                let theta = seq.solutions(&r).first.theta;
+                (self.split_at_lock(&r, theta, self.prediction()), true)
             }
         };
-        let near_lock = if seq.is_proper_euler() {
-            angles[1].sin().abs() < NEAR_LOCK_RAD.sin()
-        } else {
-            angles[1].cos().abs() < NEAR_LOCK_RAD.sin()
-        };
+        let near_lock = near_lock(seq.is_proper_euler(), angles[1]);
         self.push(angles);
         Tracked {
             angles: EulerAngles::from_array(angles),
@@ -195,14 +210,55 @@ impl Tracker {
 }
 
 /// `a` shifted by whole turns to the value nearest `reference`.
+#[inline]
 pub fn unwrap(a: f64, reference: f64) -> f64 {
-    a + TAU * ((reference - a) / TAU).round()
+    let d = reference - a;
+    // The common cases without a division or a rounding (a libm call on baseline x86-64).
+    if d.abs() < 3.0 {
+        return a;
+    }
+    let turns = d / TAU;
+    let k = if turns.abs() >= 1.5 {
+        turns.round()
+    } else if turns >= 0.5 {
+        1.0
+    } else if turns <= -0.5 {
+        -1.0
+    } else {
+        0.0
+    };
+    a + TAU * k
 }
 
+/// Whether the middle angle `theta` is within [`NEAR_LOCK_RAD`] of gimbal lock: of 0 or ±π
+/// for a proper Euler sequence, of ±π/2 for a Cardan one (modulo whole turns).
+#[inline]
+fn near_lock(proper: bool, theta: f64) -> bool {
+    let a = theta.abs();
+    if a <= PI {
+        if proper {
+            a < NEAR_LOCK_RAD || PI - a < NEAR_LOCK_RAD
+        } else {
+            (a - FRAC_PI_2).abs() < NEAR_LOCK_RAD
+        }
+    } else if proper {
+        theta.sin().abs() < NEAR_LOCK_RAD.sin()
+    } else {
+        theta.cos().abs() < NEAR_LOCK_RAD.sin()
+    }
+}
+
+#[inline]
 fn unwrap_all(a: [f64; 3], reference: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|n| unwrap(a[n], reference[n]))
+    [
+        unwrap(a[0], reference[0]),
+        unwrap(a[1], reference[1]),
+        unwrap(a[2], reference[2]),
+    ]
 }
 
+#[inline]
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    (0..3).map(|n| (a[n] - b[n]).powi(2)).sum()
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 }

@@ -255,29 +255,83 @@ impl Sequence {
     /// `m[3 * row + col][n]` is element (row, col) of rotation `n`; every slice must be at least
     /// `lock.len()` long. `lock[n]` is set where rotation `n` is at gimbal lock (there use
     /// [`Sequence::solutions`]).
+    ///
+    /// ```
+    /// use um2as_core::euler::{EulerAngles, Sequence};
+    /// let r = Sequence::ZXY.matrix(EulerAngles::new(0.1, 0.2, 0.3));
+    /// let m: [Vec<f64>; 9] = std::array::from_fn(|e| vec![r[(e / 3, e % 3)]]);
+    /// let (mut phi, mut theta, mut psi, mut lock) = ([0.0], [0.0], [0.0], [true]);
+    /// Sequence::ZXY.first_solutions(
+    ///     std::array::from_fn(|e| m[e].as_slice()),
+    ///     [&mut phi, &mut theta, &mut psi],
+    ///     &mut lock,
+    /// );
+    /// assert!((theta[0] - 0.2).abs() < 1e-15 && !lock[0]);
+    /// ```
+    #[inline(always)]
     pub fn first_solutions(self, m: [&[f64]; 9], out: [&mut [f64]; 3], lock: &mut [bool]) {
         let n = lock.len();
-        let (i, j, k, s) = self.frame();
-        let e = |r: usize, c: usize| &m[3 * r + c][..n];
+        let (i, j, k, _) = self.frame();
+        let e = |r: usize, c: usize| Direct(&m[3 * r + c][..n]);
+        if self.is_proper_euler() {
+            self.solve_lanes([e(i, i), e(j, i), e(k, i), e(i, j), e(i, k)], out, lock);
+        } else {
+            self.solve_lanes([e(i, k), e(i, i), e(i, j), e(j, k), e(k, k)], out, lock);
+        }
+    }
+
+    /// [`Sequence::first_solutions`] of the relative rotations `Pᵀ·D` (eq. 3.21), computing only
+    /// the five elements of each product that the decomposition needs, in the same loop.
+    /// `proximal` and `distal` are laid out as `m` there.
+    #[inline(always)]
+    pub fn first_solutions_relative(
+        self,
+        proximal: [&[f64]; 9],
+        distal: [&[f64]; 9],
+        out: [&mut [f64]; 3],
+        lock: &mut [bool],
+    ) {
+        let n = lock.len();
+        let (i, j, k, _) = self.frame();
+        // Element (r, c) of Pᵀ·D: column r of P dotted with column c of D.
+        let e = |r: usize, c: usize| {
+            Product([0, 1, 2].map(|q| (&proximal[3 * q + r][..n], &distal[3 * q + c][..n])))
+        };
+        if self.is_proper_euler() {
+            self.solve_lanes([e(i, i), e(j, i), e(k, i), e(i, j), e(i, k)], out, lock);
+        } else {
+            self.solve_lanes([e(i, k), e(i, i), e(i, j), e(j, k), e(k, k)], out, lock);
+        }
+    }
+
+    /// The closed forms of `first_solution` over lanes. The five elements are, for a proper
+    /// Euler sequence, (i,i), (j,i), (k,i), (i,j), (i,k); for a Cardan one (i,k), (i,i), (i,j),
+    /// (j,k), (k,k).
+    #[inline(always)]
+    fn solve_lanes<L: Lane>(self, el: [L; 5], out: [&mut [f64]; 3], lock: &mut [bool]) {
+        let n = lock.len();
+        let (_, _, _, s) = self.frame();
         let [phi, theta, psi] = out;
         let (phi, theta, psi) = (&mut phi[..n], &mut theta[..n], &mut psi[..n]);
-        // The same formulas as `first_solution`, with the elements picked once, outside the loop.
+        let [e0, e1, e2, e3, e4] = el;
         if self.is_proper_euler() {
-            let (ii, ji, ki, ij, ik) = (e(i, i), e(j, i), e(k, i), e(i, j), e(i, k));
+            let (ii, ji, ki, ij, ik) = (e0, e1, e2, e3, e4);
             for t in 0..n {
-                let sb = (ji[t] * ji[t] + ki[t] * ki[t]).sqrt();
-                phi[t] = atan2(ji[t], -s * ki[t]);
-                theta[t] = atan2(sb, ii[t].clamp(-1.0, 1.0));
-                psi[t] = atan2(ij[t], s * ik[t]);
+                let (ji_t, ki_t) = (ji.at(t), ki.at(t));
+                let sb = (ji_t * ji_t + ki_t * ki_t).sqrt();
+                phi[t] = atan2(ji_t, -s * ki_t);
+                theta[t] = atan2(sb, clamp1(ii.at(t)));
+                psi[t] = atan2(ij.at(t), s * ik.at(t));
                 lock[t] = sb < LOCK_SIN;
             }
         } else {
-            let (ik, ii, ij, jk, kk) = (e(i, k), e(i, i), e(i, j), e(j, k), e(k, k));
+            let (ik, ii, ij, jk, kk) = (e0, e1, e2, e3, e4);
             for t in 0..n {
-                let cb = (ii[t] * ii[t] + ij[t] * ij[t]).sqrt();
-                phi[t] = atan2(-s * jk[t], kk[t]);
-                theta[t] = atan2((s * ik[t]).clamp(-1.0, 1.0), cb);
-                psi[t] = atan2(-s * ij[t], ii[t]);
+                let (ii_t, ij_t) = (ii.at(t), ij.at(t));
+                let cb = (ii_t * ii_t + ij_t * ij_t).sqrt();
+                phi[t] = atan2(-s * jk.at(t), kk.at(t));
+                theta[t] = atan2(clamp1(s * ik.at(t)), cb);
+                psi[t] = atan2(-s * ij_t, ii_t);
                 lock[t] = cb < LOCK_SIN;
             }
         }
@@ -363,5 +417,39 @@ impl EulerAngles {
     /// From an array, radians.
     pub const fn from_array(a: [f64; 3]) -> Self {
         Self::new(a[0], a[1], a[2])
+    }
+}
+
+/// `v` clamped to [−1, 1] (NaN stays NaN), in a form that vectorises (see
+/// [`crate::fastmath::select`]).
+#[inline(always)]
+fn clamp1(v: f64) -> f64 {
+    use crate::fastmath::select;
+    select(v < -1.0, -1.0, select(v > 1.0, 1.0, v))
+}
+
+/// One element of many rotation matrices, lane by lane.
+trait Lane {
+    fn at(&self, t: usize) -> f64;
+}
+
+/// The element as stored.
+struct Direct<'a>(&'a [f64]);
+
+impl Lane for Direct<'_> {
+    #[inline(always)]
+    fn at(&self, t: usize) -> f64 {
+        self.0[t]
+    }
+}
+
+/// The element of a product `Pᵀ·D`: the dot product of a column of `P` and a column of `D`.
+struct Product<'a>([(&'a [f64], &'a [f64]); 3]);
+
+impl Lane for Product<'_> {
+    #[inline(always)]
+    fn at(&self, t: usize) -> f64 {
+        let [(p0, d0), (p1, d1), (p2, d2)] = &self.0;
+        p0[t] * d0[t] + p1[t] * d1[t] + p2[t] * d2[t]
     }
 }

@@ -21,20 +21,30 @@ const Q: [f64; 5] = [
 ];
 const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
 
-/// `atan(t)` for `t` in [0, 1].
+/// `if m { a } else { b }` as bit operations, which the compiler vectorises even for baseline
+/// x86-64 (SSE2 has no blend instruction, so a `select` there makes the cost model give up).
 #[inline(always)]
-fn atan01(t: f64) -> f64 {
-    let big = t > TAN_PI_8;
-    let x = if big { (t - 1.0) / (t + 1.0) } else { t };
-    let base = if big { FRAC_PI_4 } else { 0.0 };
+pub(crate) fn select(m: bool, a: f64, b: f64) -> f64 {
+    let k = u64::from(m).wrapping_neg();
+    f64::from_bits((a.to_bits() & k) | (b.to_bits() & !k))
+}
+
+/// `atan(lo / hi)` for `0 ≤ lo ≤ hi`, `hi > 0`: above tan(π/8) by way of
+/// atan(t) = π/4 + atan((t − 1)/(t + 1)), with (t − 1)/(t + 1) = (lo − hi)/(lo + hi), so that
+/// one division reduces the argument and one evaluates the rational function.
+#[inline(always)]
+fn atan_ratio(lo: f64, hi: f64) -> f64 {
+    let big = lo > TAN_PI_8 * hi;
+    let x = select(big, lo - hi, lo) / select(big, lo + hi, hi);
+    let base = select(big, FRAC_PI_4, 0.0);
     let z = x * x;
     let num = ((((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4]) * z;
     let den = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
     base + (x + x * num / den)
 }
 
-/// The angle of the point (x, y), in [−π, π], like `f64::atan2` (except that a negative zero
-/// `y` gives +π rather than −π); `(0, 0)` gives 0 and NaN gives NaN.
+/// The angle of the point (x, y), in [−π, π], like `f64::atan2`; `(±0, ±0)` gives ±0 and NaN
+/// gives NaN.
 ///
 /// ```
 /// use um2as_core::fastmath::atan2;
@@ -43,12 +53,14 @@ fn atan01(t: f64) -> f64 {
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    let t = if hi == 0.0 { 0.0 } else { lo / hi };
-    let mut r = atan01(t);
-    r = if ay > ax { FRAC_PI_2 - r } else { r };
-    r = if x < 0.0 { PI - r } else { r };
-    if y < 0.0 { -r } else { r }
+    let swap = ay > ax;
+    let (lo, hi) = (select(swap, ax, ay), select(swap, ay, ax));
+    // Computed unconditionally (0/0 gives NaN, replaced), so that a loop of this vectorises.
+    let a = atan_ratio(lo, hi);
+    let mut r = select(hi == 0.0, 0.0, a);
+    r = select(swap, FRAC_PI_2 - r, r);
+    r = select(x < 0.0, PI - r, r);
+    r.copysign(y)
 }
 
 /// `out[k] = atan2(y[k], x[k])` over slices of equal length (the shortest decides).

@@ -23,6 +23,9 @@ use crate::euler::Axis;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+mod bulk;
+pub use bulk::MarkerLanes;
+
 /// How a segment's frame is built from markers (marker labels, resolved against a trial).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -372,31 +375,32 @@ pub fn unit(v: Vector3<f64>) -> Option<Vector3<f64>> {
 /// # Errors
 /// [`FrameError::Coincident`] when `p` is zero; [`FrameError::Collinear`] when `q` is parallel
 /// to `p` (sine of their angle below [`COLLINEAR_SIN`]).
+///
+/// # Panics
+/// When `a == b` (a programming error: [`FrameDefinition::resolve`] refuses such a definition).
 pub fn axes_from(
     a: Axis,
     p: Vector3<f64>,
     b: Axis,
     q: Vector3<f64>,
 ) -> Result<Matrix3<f64>, FrameError> {
-    let e1 = unit(p).ok_or(FrameError::Coincident)?;
-    let q_perp = q - e1 * e1.dot(&q);
-    let qn = q.norm();
-    // NaN counts as collinear, hence the comparison written to be false for NaN.
-    if q_perp.norm().partial_cmp(&(COLLINEAR_SIN * qn)) != Some(std::cmp::Ordering::Greater) {
-        return Err(FrameError::Collinear);
-    }
-    let e2 = unit(q_perp).ok_or(FrameError::Collinear)?;
-    let (ai, bi) = (a.index(), b.index());
-    let e3 = if bi == (ai + 1) % 3 {
-        e1.cross(&e2)
-    } else {
-        e2.cross(&e1)
+    let (p, q) = ([p.x, p.y, p.z], [q.x, q.y, q.z]);
+    let (m, status) = match (a.index(), b.index()) {
+        (0, 1) => bulk::kernel::<0, 1>(p, q),
+        (0, 2) => bulk::kernel::<0, 2>(p, q),
+        (1, 0) => bulk::kernel::<1, 0>(p, q),
+        (1, 2) => bulk::kernel::<1, 2>(p, q),
+        (2, 0) => bulk::kernel::<2, 0>(p, q),
+        (2, 1) => bulk::kernel::<2, 1>(p, q),
+        _ => unreachable!("axes_from: two distinct axes (checked by FrameDefinition::resolve)"),
     };
-    let mut m = Matrix3::zeros();
-    m.set_column(ai, &e1);
-    m.set_column(bi, &e2);
-    m.set_column(3 - ai - bi, &e3);
-    Ok(m)
+    if status & bulk::COINCIDENT != 0 {
+        Err(FrameError::Coincident)
+    } else if status & bulk::COLLINEAR != 0 {
+        Err(FrameError::Collinear)
+    } else {
+        Ok(Matrix3::from_row_slice(&m))
+    }
 }
 
 /// Söderkvist & Wedin (1993): the rotation and translation that best map the cluster's

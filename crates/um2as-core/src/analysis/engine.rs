@@ -1,0 +1,396 @@
+//! How [`super::analyse`] runs: frames in chunks, structure-of-arrays buffers allocated once,
+//! and three phases per batch of chunks:
+//!
+//! 1. per chunk: segment rotations, each joint's principal solutions and the continuity
+//!    prepass (the vectorised bulk of the work; compiled for AVX2 too, chosen at run time);
+//! 2. per joint: the sequential continuity choice over the batch's chunks in order;
+//! 3. per chunk: the chosen angles, signed, and the flags into the table's rows.
+//!
+//! Phases 1 and 3 are independent across chunks and phase 2 across joints, so each may run in
+//! parallel (rayon); the operations and their order do not depend on that, so the result is
+//! the same to the last bit with one thread or many.
+
+use crate::angle_table::{AngleTable, Flags};
+use crate::continuity::{GIMBAL_LOCK, NEAR_LOCK, Run, Tracker, prepass};
+use crate::euler::Sequence;
+use crate::frame::{FrameError, MarkerLanes, ResolvedFrame};
+use crate::trial::Trial;
+use nalgebra::Matrix3;
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Frames per chunk: a chunk's buffers (about 1.4 MB for the whole-body model) stay in a
+/// core's L2 cache.
+const CHUNK: usize = 512;
+
+/// A joint, resolved against the trial.
+pub(super) struct PlannedJoint {
+    pub sequence: Sequence,
+    /// Index into the resolved segments; `None` for the lab.
+    pub proximal: Option<usize>,
+    pub distal: usize,
+    pub tracker: Tracker,
+    pub signs: [f64; 3],
+}
+
+/// Which machine instructions the bulk loops use.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Vectors {
+    /// The widest the CPU has (AVX2 on x86-64 when present), found at run time.
+    Detect,
+    /// The target's baseline (SSE2 on x86-64).
+    Portable,
+}
+
+/// How many threads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Threads {
+    /// The calling thread only.
+    One,
+    /// The current rayon pool.
+    Pool,
+}
+
+/// What every chunk's phase 1 reads.
+struct Shared<'a> {
+    trial: &'a Trial,
+    resolved: &'a [ResolvedFrame],
+    joints: &'a [JointPlan],
+    vectors: Vectors,
+}
+
+/// One chunk's segment buffers (phase 1 writes them, phase 2 reads them at gimbal lock).
+struct Segments {
+    frames: Range<usize>,
+    /// Per segment: 9 elements × CHUNK frames, row-major elements.
+    rotations: Vec<Vec<f64>>,
+    /// Per segment and frame: why the frame could not be built.
+    errors: Vec<Vec<Option<FrameError>>>,
+    lanes: MarkerLanes,
+    /// One frame, for the frames the bulk path leaves to [`ResolvedFrame::build`].
+    frame: Vec<f64>,
+}
+
+/// One joint's lanes in one chunk.
+#[derive(Default)]
+struct JointLanes {
+    /// Principal solutions, then the chosen angles: 3 × CHUNK each.
+    first: Vec<f64>,
+    chosen: Vec<f64>,
+    lock: Vec<bool>,
+    valid: Vec<bool>,
+    plain: Vec<bool>,
+    bits: Vec<u8>,
+}
+
+impl JointLanes {
+    fn new() -> Self {
+        Self {
+            first: vec![0.0; 3 * CHUNK],
+            chosen: vec![0.0; 3 * CHUNK],
+            lock: vec![false; CHUNK],
+            valid: vec![false; CHUNK],
+            plain: vec![false; CHUNK],
+            bits: vec![0; CHUNK],
+        }
+    }
+}
+
+struct Chunk {
+    segments: Segments,
+    joints: Vec<JointLanes>,
+}
+
+/// Runs the analysis of `range` into `table` (empty, with its columns).
+pub(super) fn run(
+    trial: &Trial,
+    resolved: &[ResolvedFrame],
+    planned: &mut [PlannedJoint],
+    range: Range<usize>,
+    table: &mut AngleTable,
+    vectors: Vectors,
+    threads: Threads,
+) {
+    let joints: Vec<_> = planned
+        .iter()
+        .map(|p| JointPlan {
+            sequence: p.sequence,
+            proximal: p.proximal,
+            distal: p.distal,
+            full: p.tracker.is_full(),
+            signs: p.signs,
+        })
+        .collect();
+    let shared = Shared {
+        trial,
+        resolved,
+        joints: &joints,
+        vectors,
+    };
+    let in_flight = match threads {
+        Threads::One => 1,
+        Threads::Pool => 2 * rayon::current_num_threads(),
+    };
+    let mut chunks: Vec<Chunk> = (0..in_flight.min(range.len().div_ceil(CHUNK)))
+        .map(|_| Chunk {
+            segments: Segments {
+                frames: 0..0,
+                rotations: vec![vec![0.0; 9 * CHUNK]; resolved.len()],
+                errors: vec![vec![None; CHUNK]; resolved.len()],
+                lanes: MarkerLanes::new(trial.markers(), CHUNK),
+                frame: Vec::with_capacity(3 * trial.markers()),
+            },
+            joints: (0..planned.len()).map(|_| JointLanes::new()).collect(),
+        })
+        .collect();
+    let mut by_joint: Vec<Vec<JointLanes>> = (0..planned.len())
+        .map(|_| Vec::with_capacity(chunks.len()))
+        .collect();
+    let j = planned.len();
+    table.angles.resize(3 * j * range.len(), f64::NAN);
+    table.flags.resize(j * range.len(), Flags::NONE);
+    let mut start = range.start;
+    while start < range.end {
+        let first_row = start - range.start;
+        let mut used = 0;
+        for c in &mut chunks {
+            if start < range.end {
+                let end = (start + CHUNK).min(range.end);
+                c.segments.frames = start..end;
+                start = end;
+                used += 1;
+            }
+        }
+        let batch = &mut chunks[..used];
+        let rows = start - range.start - first_row;
+        // Phase 1.
+        for_each(threads, batch, |c| c.prepare(&shared));
+        // Phase 2: each joint's lanes move out of their chunks, for a pass over them in order.
+        for c in batch.iter_mut() {
+            for (lanes, jl) in by_joint.iter_mut().zip(c.joints.drain(..)) {
+                lanes.push(jl);
+            }
+        }
+        {
+            let segments: Vec<&Segments> = batch.iter().map(|c| &c.segments).collect();
+            let mut work: Vec<_> = by_joint
+                .iter_mut()
+                .zip(planned.iter_mut())
+                .zip(&joints)
+                .collect();
+            for_each(threads, &mut work, |((lanes, pj), plan)| {
+                for (jl, seg) in lanes.iter_mut().zip(&segments) {
+                    track(&mut pj.tracker, plan, jl, seg);
+                }
+            });
+        }
+        for lanes in &mut by_joint {
+            for (c, jl) in batch.iter_mut().zip(lanes.drain(..)) {
+                c.joints.push(jl);
+            }
+        }
+        // Phase 3: each chunk's rows of the table.
+        let angles = &mut table.angles[3 * j * first_row..3 * j * (first_row + rows)];
+        let flags = &mut table.flags[j * first_row..j * (first_row + rows)];
+        let mut rows_of: Vec<_> = batch
+            .iter()
+            .zip(
+                angles
+                    .chunks_mut(3 * j * CHUNK)
+                    .zip(flags.chunks_mut(j * CHUNK)),
+            )
+            .collect();
+        for_each(threads, &mut rows_of, |(c, (angles, flags))| {
+            c.write(&joints, angles, flags);
+        });
+    }
+}
+
+/// A joint's plan as phases 1 and 3 read it.
+struct JointPlan {
+    sequence: Sequence,
+    proximal: Option<usize>,
+    distal: usize,
+    full: bool,
+    signs: [f64; 3],
+}
+
+/// `f` on every item, on this thread or the pool's.
+fn for_each<T: Send>(threads: Threads, items: &mut [T], f: impl Fn(&mut T) + Sync + Send) {
+    match threads {
+        Threads::One => items.iter_mut().for_each(f),
+        Threads::Pool => items.par_iter_mut().for_each(f),
+    }
+}
+
+impl Chunk {
+    /// Phase 1, with the bulk loops compiled for AVX2 when the CPU has it. The same operations
+    /// in the same order, only in wider registers (Rust never fuses a multiply and an add), so
+    /// the result is the same to the last bit; `tests/bulk_equivalence.rs` checks it.
+    fn prepare(&mut self, shared: &Shared<'_>) {
+        #[cfg(target_arch = "x86_64")]
+        if shared.vectors == Vectors::Detect && std::arch::is_x86_feature_detected!("avx2") {
+            #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2
+            // SAFETY: `prepare_avx2` only needs AVX2, which the check above found.
+            unsafe {
+                self.prepare_avx2(shared);
+            }
+            return;
+        }
+        self.prepare_body(shared);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn prepare_avx2(&mut self, shared: &Shared<'_>) {
+        self.prepare_body(shared);
+    }
+
+    /// Segment rotations, then each full joint's principal solutions and prepass. Inlined into
+    /// both entry points, with the bulk loops it calls, so each is compiled for its
+    /// instructions.
+    #[inline(always)]
+    fn prepare_body(&mut self, shared: &Shared<'_>) {
+        let seg = &mut self.segments;
+        let n = seg.frames.len();
+        seg.lanes.load(shared.trial.positions(), seg.frames.clone());
+        for (s, r) in shared.resolved.iter().enumerate() {
+            r.build_rotations(
+                &mut seg.lanes,
+                &mut seg.rotations[s],
+                &mut seg.errors[s],
+                &mut seg.frame,
+            );
+        }
+        for (plan, jl) in shared.joints.iter().zip(&mut self.joints) {
+            for (t, v) in jl.valid[..n].iter_mut().enumerate() {
+                *v = failed(seg, plan, t).is_none();
+            }
+            if !plan.full {
+                continue;
+            }
+            let d = lanes9(&seg.rotations[plan.distal], n);
+            let (phi, rest) = jl.first.split_at_mut(CHUNK);
+            let (theta, psi) = rest.split_at_mut(CHUNK);
+            let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
+            match plan.proximal {
+                Some(p) => {
+                    let p = lanes9(&seg.rotations[p], n);
+                    plan.sequence.first_solutions_relative(p, d, out, lock);
+                }
+                None => plan.sequence.first_solutions(d, out, lock),
+            }
+            prepass(
+                plan.sequence.is_proper_euler(),
+                [&phi[..n], &theta[..n], &psi[..n]],
+                &jl.lock[..n],
+                &jl.valid[..n],
+                &mut jl.plain[..n],
+                &mut jl.bits[..n],
+            );
+        }
+    }
+
+    /// Phase 3: this chunk's rows (frame-major, then joint; 3 angles per joint-frame).
+    fn write(&self, joints: &[JointPlan], angles: &mut [f64], flags: &mut [Flags]) {
+        let n = self.segments.frames.len();
+        let j = joints.len();
+        for (jn, (plan, jl)) in joints.iter().zip(&self.joints).enumerate() {
+            let [s0, s1, s2] = plan.signs;
+            let (c_phi, rest) = jl.chosen.split_at(CHUNK);
+            let (c_theta, c_psi) = rest.split_at(CHUNK);
+            for t in 0..n {
+                let at = t * j + jn;
+                let out = &mut angles[3 * at..3 * at + 3];
+                if !jl.valid[t] {
+                    out.fill(f64::NAN);
+                    flags[at] = failed(&self.segments, plan, t).map_or(Flags::NONE, flag_of);
+                    continue;
+                }
+                out[0] = c_phi[t] * s0;
+                out[1] = c_theta[t] * s1;
+                out[2] = c_psi[t] * s2;
+                let bits = jl.bits[t];
+                let lock = if bits & GIMBAL_LOCK != 0 {
+                    Flags::GIMBAL_LOCK
+                } else {
+                    Flags::NONE
+                };
+                let near = if bits & NEAR_LOCK != 0 {
+                    Flags::NEAR_GIMBAL_LOCK
+                } else {
+                    Flags::NONE
+                };
+                flags[at] = lock.with(near);
+            }
+        }
+    }
+}
+
+/// Why frame `t` of the joint's segments could not be built, if it could not.
+#[inline(always)]
+fn failed(seg: &Segments, plan: &JointPlan, t: usize) -> Option<FrameError> {
+    plan.proximal
+        .and_then(|p| seg.errors[p][t])
+        .or(seg.errors[plan.distal][t])
+}
+
+/// The nine element lanes of a segment's rotations, `n` frames each.
+#[inline(always)]
+fn lanes9(rotations: &[f64], n: usize) -> [&[f64]; 9] {
+    std::array::from_fn(|e| &rotations[e * CHUNK..][..n])
+}
+
+/// Phase 2 for one joint in one chunk: the continuity choice, frame after frame.
+fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Segments) {
+    let n = seg.frames.len();
+    let d = lanes9(&seg.rotations[plan.distal], n);
+    let p = plan.proximal.map(|p| lanes9(&seg.rotations[p], n));
+    // Frame t's B = Pᵀ·D, element by element as the bulk path computes it.
+    let rotation = |t: usize| {
+        Matrix3::from_fn(|row, col| match p {
+            Some(p) => {
+                p[row][t] * d[col][t]
+                    + p[3 + row][t] * d[3 + col][t]
+                    + p[6 + row][t] * d[6 + col][t]
+            }
+            None => d[3 * row + col][t],
+        })
+    };
+    let (c_phi, rest) = jl.chosen.split_at_mut(CHUNK);
+    let (c_theta, c_psi) = rest.split_at_mut(CHUNK);
+    if !plan.full {
+        for t in 0..n {
+            if !jl.valid[t] {
+                tracker.gap();
+                continue;
+            }
+            let a = tracker.next(&rotation(t)).angles;
+            (c_phi[t], c_theta[t], c_psi[t]) = (a.phi, a.theta, a.psi);
+            jl.bits[t] = 0;
+        }
+        return;
+    }
+    let (phi, rest) = jl.first.split_at(CHUNK);
+    let (theta, psi) = rest.split_at(CHUNK);
+    tracker.track_run(
+        Run {
+            first: [phi, theta, psi],
+            lock: &jl.lock[..n],
+            valid: &jl.valid[..n],
+            plain: &jl.plain[..n],
+            out: [c_phi, c_theta, c_psi],
+            bits: &mut jl.bits[..n],
+        },
+        rotation,
+    );
+}
+
+fn flag_of(e: FrameError) -> Flags {
+    match e {
+        FrameError::MissingMarker { .. } => Flags::MISSING_MARKER,
+        FrameError::Coincident => Flags::COINCIDENT,
+        FrameError::Collinear => Flags::COLLINEAR,
+    }
+}

@@ -1,0 +1,314 @@
+//! Segment rotations of many frames at once, in structure-of-arrays layout, in loops the
+//! compiler vectorises. The per-lane arithmetic is [`kernel`], which the scalar
+//! [`super::axes_from`] also uses, so the bulk and the one-frame paths give the same bits.
+//! A frame the kernel cannot build (a missing marker, coincident or collinear markers) is
+//! rebuilt by [`ResolvedFrame::build`], which says exactly why.
+
+use super::{COLLINEAR_SIN, FrameError, ResolvedFrame};
+use std::ops::Range;
+
+/// Kernel status bit: the primary vector has zero or non-finite length.
+pub(super) const COINCIDENT: u8 = 1;
+/// Kernel status bit: the secondary vector is (nearly) parallel to the primary one.
+pub(super) const COLLINEAR: u8 = 2;
+
+/// The rotation whose column `A` is along `p` and column `B` along the part of `q`
+/// perpendicular to `p`, row-major, with a status (0, or [`COINCIDENT`] / [`COLLINEAR`] bits).
+/// Branch-free, so that a loop of it vectorises; garbage (never a panic) where the status is
+/// not 0.
+#[inline(always)]
+pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -> ([f64; 9], u8) {
+    let n1 = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+    let ok1 = n1 > 0.0 && n1 < f64::INFINITY;
+    let i1 = 1.0 / n1;
+    let e1 = [p[0] * i1, p[1] * i1, p[2] * i1];
+    let d = e1[0] * q[0] + e1[1] * q[1] + e1[2] * q[2];
+    let r = [q[0] - e1[0] * d, q[1] - e1[1] * d, q[2] - e1[2] * d];
+    let qn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    let n2 = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+    // Written so that NaN fails: NaN counts as collinear.
+    let ok2 = n2 > COLLINEAR_SIN * qn && n2 > 0.0 && n2 < f64::INFINITY;
+    let i2 = 1.0 / n2;
+    let e2 = [r[0] * i2, r[1] * i2, r[2] * i2];
+    let (u, v) = if B == (A + 1) % 3 { (e1, e2) } else { (e2, e1) };
+    let e3 = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    let c = 3 - A - B;
+    let mut m = [0.0; 9];
+    for row in 0..3 {
+        m[3 * row + A] = e1[row];
+        m[3 * row + B] = e2[row];
+        m[3 * row + c] = e3[row];
+    }
+    let status = if ok1 { 0 } else { COINCIDENT } | if ok2 { 0 } else { COLLINEAR };
+    (m, status)
+}
+
+/// Marker positions of a run of frames in structure-of-arrays layout, `[marker][xyz][lane]`,
+/// with the space [`ResolvedFrame::build_rotations`] works in; allocated once and reused.
+#[derive(Clone, Debug)]
+pub struct MarkerLanes {
+    /// `[marker][xyz][lane]`, `3 × markers × capacity` values.
+    data: Vec<f64>,
+    markers: usize,
+    capacity: usize,
+    /// First frame and number of frames loaded.
+    frames: Range<usize>,
+    /// Primary and secondary vectors `[component][lane]`, then a mean's workspace.
+    vectors: [Vec<f64>; 7],
+    status: Vec<u8>,
+}
+
+impl MarkerLanes {
+    /// Space for up to `capacity` frames of `markers` markers.
+    pub fn new(markers: usize, capacity: usize) -> Self {
+        Self {
+            data: vec![0.0; 3 * markers * capacity],
+            markers,
+            capacity,
+            frames: 0..0,
+            vectors: std::array::from_fn(|_| vec![0.0; capacity]),
+            status: vec![0; capacity],
+        }
+    }
+
+    /// The most frames it can hold.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Loads frames `frames` of a trial's positions (laid out `[frame][marker][xyz]`).
+    ///
+    /// # Panics
+    /// When there are more frames than the capacity, or `positions` does not hold them.
+    #[inline(always)]
+    pub fn load(&mut self, positions: &[f64], frames: Range<usize>) {
+        let (m, n) = (self.markers, frames.len());
+        assert!(n <= self.capacity);
+        let rows = &positions[frames.start * 3 * m..frames.end * 3 * m];
+        for (k, lane) in self.data.chunks_exact_mut(self.capacity).enumerate() {
+            for (d, row) in lane[..n].iter_mut().zip(rows.chunks_exact(3 * m)) {
+                *d = row[k];
+            }
+        }
+        self.frames = frames;
+    }
+
+    /// One coordinate of one marker over the loaded frames.
+    fn lane(&self, marker: usize, c: usize) -> &[f64] {
+        &self.data[(3 * marker + c) * self.capacity..][..self.frames.len()]
+    }
+
+    /// One frame as `[marker][xyz]`, for the one-frame path.
+    fn frame_into(&self, t: usize, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend((0..3 * self.markers).map(|k| self.data[k * self.capacity + t]));
+    }
+}
+
+/// `out[t]` = the mean of coordinate `c` of `markers` over the loaded frames, summed in their
+/// order from zero as the one-frame path does (a division by 1 is exact, so it is skipped).
+#[inline(always)]
+fn mean_into(out: &mut [f64], lanes: &MarkerLanes, markers: &[usize], c: usize) {
+    let Some((&first, rest)) = markers.split_first() else {
+        out.fill(f64::NAN); // unreachable: `resolve` refuses an empty point
+        return;
+    };
+    for (o, v) in out.iter_mut().zip(lanes.lane(first, c)) {
+        *o = 0.0 + v;
+    }
+    for &i in rest {
+        for (o, v) in out.iter_mut().zip(lanes.lane(i, c)) {
+            *o += v;
+        }
+    }
+    if !rest.is_empty() {
+        let l = markers.len() as f64;
+        for o in out.iter_mut() {
+            *o /= l;
+        }
+    }
+}
+
+impl ResolvedFrame {
+    /// Builds the rotations of the frames loaded in `lanes` into `rotations`: element
+    /// (row, col) of loaded frame `t` at `rotations[(3 * row + col) * stride + t]`, where
+    /// `stride` = `rotations.len() / 9`. `errors[t]` says why frame `t` could not be built (the
+    /// rotation there is left as it was). Same result as [`ResolvedFrame::build`] frame by
+    /// frame, to the last bit; `frame` is a buffer for the frames that need that path.
+    ///
+    /// ```
+    /// use um2as_core::frame::{FrameDefinition, MarkerLanes};
+    /// let def = FrameDefinition::three_marker("front", "back", "up");
+    /// let labels = ["front", "back", "up"];
+    /// let r = def.resolve(|l| labels.iter().position(|x| *x == l)).unwrap();
+    /// let frames = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, /* 2nd: */ 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, f64::NAN, 0.0, 0.0];
+    /// let mut lanes = MarkerLanes::new(3, 2);
+    /// lanes.load(&frames, 0..2);
+    /// let (mut rot, mut err) = (vec![0.0; 18], vec![None; 2]);
+    /// r.build_rotations(&mut lanes, &mut rot, &mut err, &mut Vec::new());
+    /// assert_eq!([rot[0], rot[2 * 4], rot[2 * 8]], [1.0, 1.0, 1.0]); // frame 0: identity
+    /// assert!(err[0].is_none() && err[1].is_some()); // frame 1: marker 2 missing
+    /// ```
+    ///
+    /// # Panics
+    /// When `rotations.len() / 9` or `errors.len()` is smaller than the number of frames
+    /// loaded, or the definition uses a marker that `lanes` does not have.
+    #[inline(always)]
+    pub fn build_rotations(
+        &self,
+        lanes: &mut MarkerLanes,
+        rotations: &mut [f64],
+        errors: &mut [Option<FrameError>],
+        frame: &mut Vec<f64>,
+    ) {
+        let n = lanes.frames.len();
+        let stride = rotations.len() / 9;
+        assert!(n <= errors.len() && n <= stride);
+        let Self::Axes {
+            origin,
+            primary,
+            secondary,
+        } = self
+        else {
+            for (t, e) in errors[..n].iter_mut().enumerate() {
+                lanes.frame_into(t, frame);
+                *e = write_pose(self.build(frame), rotations, stride, t);
+            }
+            return;
+        };
+        let mut vectors = std::mem::take(&mut lanes.vectors);
+        let mut status = std::mem::take(&mut lanes.status);
+        let [px, py, pz, qx, qy, qz, tmp] = &mut vectors;
+        for (c, (p, q)) in [
+            (&mut *px, &mut *qx),
+            (&mut *py, &mut *qy),
+            (&mut *pz, &mut *qz),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for (out, to, from) in [
+                (&mut p[..n], &primary.2, &primary.1),
+                (&mut q[..n], &secondary.2, &secondary.1),
+            ] {
+                mean_into(out, lanes, to, c);
+                mean_into(&mut tmp[..n], lanes, from, c);
+                for (o, f) in out.iter_mut().zip(&tmp[..n]) {
+                    *o -= f;
+                }
+            }
+        }
+        let p = [&px[..n], &py[..n], &pz[..n]];
+        let q = [&qx[..n], &qy[..n], &qz[..n]];
+        let (rot, s) = (&mut rotations[..9 * stride], &mut status[..n]);
+        match (primary.0.index(), secondary.0.index()) {
+            (0, 1) => lanes_of::<0, 1>(p, q, rot, stride, s),
+            (0, 2) => lanes_of::<0, 2>(p, q, rot, stride, s),
+            (1, 0) => lanes_of::<1, 0>(p, q, rot, stride, s),
+            (1, 2) => lanes_of::<1, 2>(p, q, rot, stride, s),
+            (2, 0) => lanes_of::<2, 0>(p, q, rot, stride, s),
+            _ => lanes_of::<2, 1>(p, q, rot, stride, s),
+        }
+        // An origin marker used by no axis must still be present, as in the one-frame path.
+        let axis_markers = [&primary.1, &primary.2, &secondary.1, &secondary.2];
+        for &i in origin {
+            if axis_markers.iter().any(|l| l.contains(&i)) {
+                continue;
+            }
+            let [x, y, z] = [0, 1, 2].map(|c| lanes.lane(i, c));
+            for (t, s) in s.iter_mut().enumerate() {
+                let finite = x[t].is_finite() & y[t].is_finite() & z[t].is_finite();
+                *s |= if finite { 0 } else { COINCIDENT };
+            }
+        }
+        for t in 0..n {
+            errors[t] = if s[t] == 0 {
+                None
+            } else {
+                lanes.frame_into(t, frame);
+                write_pose(self.build(frame), rotations, stride, t)
+            };
+        }
+        lanes.vectors = vectors;
+        lanes.status = status;
+    }
+}
+
+/// The kernel over every lane: rotations to `rot` (`[element][lane]`, `stride` apart), status
+/// to `status`.
+#[inline(always)]
+fn lanes_of<const A: usize, const B: usize>(
+    p: [&[f64]; 3],
+    q: [&[f64]; 3],
+    rot: &mut [f64],
+    stride: usize,
+    status: &mut [u8],
+) {
+    let n = status.len();
+    let (p0, p1, p2) = (&p[0][..n], &p[1][..n], &p[2][..n]);
+    let (q0, q1, q2) = (&q[0][..n], &q[1][..n], &q[2][..n]);
+    let mut rows = rot.chunks_exact_mut(stride).map(|r| &mut r[..n]);
+    let mut out: [&mut [f64]; 9] = std::array::from_fn(|_| rows.next().unwrap_or_default());
+    assert!(out[8].len() == n);
+    // Blocks of lanes copied through local arrays: with nothing that may alias, the block loop
+    // vectorises wherever this is inlined (also into the AVX2 build of the analysis).
+    const BLOCK: usize = 8;
+    let mut t0 = 0;
+    while t0 < n {
+        let w = BLOCK.min(n - t0);
+        let mut inp = [[0.0; BLOCK]; 6];
+        for (k, src) in [p0, p1, p2, q0, q1, q2].into_iter().enumerate() {
+            if w == BLOCK {
+                inp[k].copy_from_slice(&src[t0..t0 + BLOCK]); // a fixed size: no memcpy call
+            } else {
+                inp[k][..w].copy_from_slice(&src[t0..t0 + w]);
+            }
+        }
+        let mut m = [[0.0; BLOCK]; 9];
+        let mut st = [0; BLOCK];
+        for l in 0..BLOCK {
+            let (r, s) = kernel::<A, B>(
+                [inp[0][l], inp[1][l], inp[2][l]],
+                [inp[3][l], inp[4][l], inp[5][l]],
+            );
+            for e in 0..9 {
+                m[e][l] = r[e];
+            }
+            st[l] = s;
+        }
+        if w == BLOCK {
+            for (o, m) in out.iter_mut().zip(&m) {
+                o[t0..t0 + BLOCK].copy_from_slice(m);
+            }
+            status[t0..t0 + BLOCK].copy_from_slice(&st);
+        } else {
+            for (o, m) in out.iter_mut().zip(&m) {
+                o[t0..t0 + w].copy_from_slice(&m[..w]);
+            }
+            status[t0..t0 + w].copy_from_slice(&st[..w]);
+        }
+        t0 += w;
+    }
+}
+
+/// Writes a built pose's rotation to lane `t`; the error otherwise.
+fn write_pose(
+    pose: Result<super::Pose, FrameError>,
+    rot: &mut [f64],
+    stride: usize,
+    t: usize,
+) -> Option<FrameError> {
+    match pose {
+        Ok(p) => {
+            for e in 0..9 {
+                rot[e * stride + t] = p.rotation[(e / 3, e % 3)];
+            }
+            None
+        }
+        Err(e) => Some(e),
+    }
+}
