@@ -4,6 +4,10 @@
 #   scripts/fuzz.sh [SECONDS_PER_TARGET]   run every target that long (default 30 s)
 #   scripts/fuzz.sh --ci                   about 10 s per target; exit 1 on any crash
 #   scripts/fuzz.sh --seeds [SECONDS]      regenerate fuzz/corpus/ from the writers first
+#   scripts/fuzz.sh --runs N [--targets a,b] [--no-asan]
+#                                          each target (or those named) until N executions;
+#                                          --no-asan builds without AddressSanitizer (safe Rust
+#                                          gains little from it, and runs 2-3 times faster)
 #
 # Prints one line per target: executions, seconds, crashes. Exits 1 if any target crashed,
 # hung or ran out of memory; the input is then in fuzz/artifacts/<target>/.
@@ -18,12 +22,18 @@ set -euo pipefail
 
 secs=30
 seeds=0
+runs=""
+targets=""
+sanitizer=()
 while [ $# -gt 0 ]; do
     case "$1" in
         --ci) secs=10 ;;
         --seeds) seeds=1 ;;
-        -h | --help) sed -n '2,16p' "$0"; exit 0 ;;
-        *[!0-9]* | '') echo "usage: $0 [--ci] [--seeds] [SECONDS_PER_TARGET]" >&2; exit 2 ;;
+        --runs) runs="$2"; shift ;;
+        --targets) targets="${2//,/ }"; shift ;;
+        --no-asan) sanitizer=(-s none) ;;
+        -h | --help) sed -n '2,20p' "$0"; exit 0 ;;
+        *[!0-9]* | '') echo "usage: $0 [--ci] [--seeds] [--runs N] [--targets a,b] [--no-asan] [SECONDS_PER_TARGET]" >&2; exit 2 ;;
         *) secs=$1 ;;
     esac
     shift
@@ -39,14 +49,17 @@ fi
 if [ "$seeds" = 1 ] || [ ! -d corpus ]; then
     cargo run --release --example make_corpus
 fi
-cargo fuzz build -O
+cargo fuzz build -O "${sanitizer[@]}"
 
 mkdir -p target/fuzz-logs
 failed=0
-for t in $(cargo fuzz list); do
+for t in ${targets:-$(cargo fuzz list)}; do
     mkdir -p "target/corpus/$t" "corpus/$t"
     dirs=("target/corpus/$t" "corpus/$t")
     opts=(-max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1)
+    if [ -n "$runs" ]; then
+        opts=(-runs="$runs" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1)
+    fi
     if [ "$t" = c3d ]; then
         # Sample01 files are 150-300 KB; their header and parameters fit in the first 16 KB.
         opts+=(-max_len=16384)
@@ -55,7 +68,7 @@ for t in $(cargo fuzz list); do
     log="target/fuzz-logs/$t.log"
     start=$(date +%s)
     rc=0
-    cargo fuzz run -O "$t" "${dirs[@]}" -- "${opts[@]}" >"$log" 2>&1 || rc=$?
+    cargo fuzz run -O "${sanitizer[@]}" "$t" "${dirs[@]}" -- "${opts[@]}" >"$log" 2>&1 || rc=$?
     took=$(($(date +%s) - start))
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     if [ "$rc" = 0 ]; then

@@ -38,6 +38,7 @@ B="$WORK/bench.txt"
 analysis=$(value analysis "$B")
 tdc=$(value tdc_parse "$B")
 csv=$(value csv_parse "$B")
+csv_read=$(value csv_read "$B")
 trc=$(value trc_parse "$B")
 c3d=$(value c3d_read "$B")
 write=$(value angles_csv_write "$B")
@@ -68,7 +69,7 @@ rss_mb=$(f "%.0f" "$rss_kb / 1024")
 mem_mb=$(f "%.0f" "$trial_mem / 1048576")
 file_mb=$(f "%.0f" "$trial_bytes / 1048576")
 rss_ratio=$(f "%.2f" "$rss_kb * 1024 / $trial_mem")
-est_parse=$(f "%.2f" "$trial_bytes / 1e6 / $csv")
+est_parse=$(f "%.2f" "$trial_bytes / 1e6 / $csv_read")
 est_analysis=$(f "%.2f" "$FRAMES * $joints / 1e6 / $analysis")
 est_write=$(f "%.2f" "$angle_mb / $write")
 est_rest=$(f "%.2f" "$wall - $est_parse - $est_analysis - $est_write")
@@ -117,15 +118,14 @@ machine class; "ratio" is um2as ÷ reference (higher is better; for times, refer
 
 | stage | seconds |
 |---|---:|
-| read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv") MB/s) | $est_parse |
+| read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv_read") MB/s, \`csv_markers::read\` from memory) | $est_parse |
 | analysis ($FRAMES × $joints joint-frames) | $est_analysis |
 | write the angle CSV ($(f "%.0f" "$angle_mb") MB) | $est_write |
 | the rest: wall time minus the above (reading the file, page faults, fsync, rename; negative when the bench ran on a busier machine than the whole process) | $est_rest |
 
-Peak memory is reached while parsing: the command reads the whole CSV file into memory
-($file_mb MiB) and the parser then fills the positions ($mem_mb MiB) beside it, so the peak is
-about file + trial; once parsed the file is dropped and the angle table is
-$(f "%.0f" "$FRAMES * $joints * 25 / 1048576") MiB. A streaming reader in \`um2as-core\` would bring the
-peak down to about the trial plus the table.
+Peak memory is reached during the analysis: the marker CSV reader streams the file in blocks
+of a few MiB (\`csv_markers::read\`, parsing rows as they arrive), so the file ($file_mb MiB) is
+never held in memory; the peak is about the trial's positions ($mem_mb MiB) plus the angle
+table ($(f "%.0f" "$FRAMES * $joints * 25 / 1048576") MiB), which the analysis fills while the trial is still held.
 MD
 echo "== wrote $OUT_MD" >&2

@@ -6,7 +6,10 @@
 //! cargo bench -p um2as-app --bench cli_pipeline                  # 1 M frames
 //! cargo bench -p um2as-app --bench cli_pipeline -- --frames 100000
 //! cargo bench -p um2as-app --bench cli_pipeline -- --write-trial trial.csv   # for scripts/perf.sh
+//! cargo bench -p um2as-app --bench cli_pipeline -- --only triangulation   # one step
 //! ```
+//!
+//! `--only <step>` runs one step: `analysis`, `parsing`, `triangulation` or `calibration`.
 //!
 //! Each result is printed as a line `RESULT <key> <value> <unit> <what>` (parsed by
 //! `scripts/perf.sh`), after a human-readable line.
@@ -28,6 +31,15 @@ struct Options {
     frames: usize,
     runs: usize,
     write_trial: Option<std::path::PathBuf>,
+    /// Run only this step (`None`: all of them).
+    only: Option<String>,
+}
+
+impl Options {
+    /// Whether the step named `step` is to run.
+    fn runs_step(&self, step: &str) -> bool {
+        self.only.as_deref().is_none_or(|only| only == step)
+    }
 }
 
 fn options() -> Options {
@@ -35,6 +47,7 @@ fn options() -> Options {
         frames: 1_000_000,
         runs: 3,
         write_trial: None,
+        only: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -48,6 +61,7 @@ fn options() -> Options {
                     .max(1)
             }
             "--write-trial" => o.write_trial = args.next().map(Into::into),
+            "--only" => o.only = args.next(),
             _ => {} // `cargo bench` passes `--bench`
         }
     }
@@ -116,10 +130,18 @@ fn main() {
         "markers",
         "trial markers",
     );
-    analysis(&trial, o.runs);
-    parsing(&trial, o.runs, marker_frames);
-    triangulation(&trial, o.runs, marker_frames);
-    calibration();
+    if o.runs_step("analysis") {
+        analysis(&trial, o.runs);
+    }
+    if o.runs_step("parsing") {
+        parsing(&trial, o.runs, marker_frames);
+    }
+    if o.runs_step("triangulation") {
+        triangulation(&trial, o.runs, marker_frames);
+    }
+    if o.runs_step("calibration") {
+        calibration();
+    }
 }
 
 fn analysis(trial: &Trial, runs: usize) {
@@ -184,6 +206,16 @@ fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
         d.as_secs_f64(),
         "s",
         "CSV markers parse, whole trial",
+    );
+    // What `um2as angles trial.csv` does: the streaming reader, in blocks.
+    let d = median(runs, || {
+        csv_markers::read(&text[..], &options).expect("reads back")
+    });
+    report(
+        "csv_read",
+        text.len() as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "CSV markers streaming read (csv_markers::read)",
     );
     text.clear();
     trc::write(trial, "bench.trc", &mut text).expect("writing to memory");

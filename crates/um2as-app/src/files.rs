@@ -6,7 +6,7 @@
 //! then the reader's position where it has one (lines and fields start at 1; C3D positions
 //! are byte offsets from 0 or `GROUP:PARAMETER` names).
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use um2as_core::angle_table::AngleTable;
 use um2as_core::dlt::Camera;
@@ -188,47 +188,68 @@ pub fn load_trial(path: &Path) -> Result<Trial, FileError> {
     load_trial_with_warnings(path).map(|l| l.trial)
 }
 
-/// Reads a trial from a file, by extension, keeping the reader's warnings.
+/// Reads a trial from a file, by extension, keeping the reader's warnings. The text formats
+/// are parsed as the file is read, in blocks, so that the file is never held whole beside the
+/// trial (a C3D file is read whole, then parsed).
 ///
 /// # Errors
 /// [`FileError`] naming the file, with the reader's position.
 pub fn load_trial_with_warnings(path: &Path) -> Result<LoadedTrial, FileError> {
     let format = TrialFormat::require(path)?;
-    let bytes = read_bytes(path)?;
-    parse_trial(&bytes, format).map_err(parse_err(path))
+    let file = std::fs::File::open(path).map_err(io_err(path))?;
+    read_trial(file, format).map_err(|e| match e {
+        ReadError::Io(source) => io_err(path)(source),
+        ReadError::Parse(message) => parse_err(path)(message),
+    })
 }
 
-/// Parses the bytes of a trial file of a known format; the error is the reader's message.
+/// Why [`read_trial`] failed: reading, or the contents.
+#[derive(Debug)]
+enum ReadError {
+    /// Reading the stream failed.
+    Io(std::io::Error),
+    /// The contents are malformed: the reader's message, with its position.
+    Parse(String),
+}
+
+/// Reads a trial of a known format from a stream: the text readers read it in blocks, the C3D
+/// reader to its end (for a [`std::fs::File`], into one buffer of the file's size).
 ///
 /// # Errors
-/// The reader's error, as one line of text with its position.
-pub fn parse_trial(bytes: &[u8], format: TrialFormat) -> Result<LoadedTrial, String> {
+/// [`ReadError::Io`] when reading fails, [`ReadError::Parse`] with the reader's message (one
+/// line, with its position) for malformed contents.
+fn read_trial(reader: impl Read, format: TrialFormat) -> Result<LoadedTrial, ReadError> {
+    let parse = |e: &dyn std::fmt::Display| ReadError::Parse(e.to_string());
     let (trial, warnings) = match format {
-        TrialFormat::Tdc => (tdc::parse(bytes).map_err(|e| e.to_string())?, Vec::new()),
-        TrialFormat::Csv => {
-            let options = csv_markers::ReadOptions::default();
-            (
-                csv_markers::parse(bytes, &options).map_err(|e| e.to_string())?,
-                Vec::new(),
-            )
-        }
-        TrialFormat::Trc => {
-            let f = trc::parse(bytes).map_err(|e| e.to_string())?;
-            (
+        TrialFormat::Tdc => match tdc::read(reader) {
+            Ok(trial) => (trial, Vec::new()),
+            Err(tdc::TdcError::Io(e)) => return Err(ReadError::Io(e)),
+            Err(e) => return Err(parse(&e)),
+        },
+        TrialFormat::Csv => match csv_markers::read(reader, &csv_markers::ReadOptions::default()) {
+            Ok(trial) => (trial, Vec::new()),
+            Err(csv_markers::CsvMarkersError::Io(e)) => return Err(ReadError::Io(e)),
+            Err(e) => return Err(parse(&e)),
+        },
+        TrialFormat::Trc => match trc::read(reader) {
+            Ok(f) => (
                 f.trial,
                 f.warnings.iter().map(ToString::to_string).collect(),
-            )
-        }
-        TrialFormat::C3d => {
-            let f = c3d::parse(bytes).map_err(|e| e.to_string())?;
-            (
+            ),
+            Err(trc::TrcError::Io(e)) => return Err(ReadError::Io(e)),
+            Err(e) => return Err(parse(&e)),
+        },
+        TrialFormat::C3d => match c3d::read(reader) {
+            Ok(f) => (
                 f.trial,
                 f.warnings
                     .iter()
                     .map(|w| one_line(&w.to_string()))
                     .collect(),
-            )
-        }
+            ),
+            Err(c3d::C3dError::Io { source }) => return Err(ReadError::Io(source)),
+            Err(e) => return Err(parse(&e)),
+        },
     };
     Ok(LoadedTrial {
         trial,

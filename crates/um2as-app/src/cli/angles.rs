@@ -8,7 +8,7 @@ use crate::files;
 use indicatif::ProgressBar;
 use std::io::Write;
 use std::path::Path;
-use um2as_core::analysis::analyse;
+use um2as_core::analysis::analyse_parallel;
 use um2as_core::angle_table::AngleTable;
 use um2as_core::euler::Sequence;
 
@@ -87,7 +87,7 @@ pub fn compute(
         selection.joints.len(),
         trial.frames()
     ));
-    let table = analyse(&trial, &model, &selection).map_err(|e| CliError::Analysis {
+    let table = analyse_parallel(&trial, &model, &selection).map_err(|e| CliError::Analysis {
         path: path.to_owned(),
         message: format!("model '{}': {e}", model.name),
     })?;

@@ -14,7 +14,7 @@ use super::status::{Status, Tone, needs_text};
 use super::worker::Job;
 use std::path::PathBuf;
 use std::sync::Arc;
-use um2as_core::analysis::analyse;
+use um2as_core::analysis::analyse_parallel;
 
 /// Where the exportable panels were drawn in the last frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -265,8 +265,8 @@ fn analyse_now(session: &mut Session) -> Result<(), String> {
     let Some(model) = &session.model else {
         return Err("no model".into());
     };
-    let table =
-        analyse(&session.trial, model, &session.choice.selection()).map_err(|e| e.to_string())?;
+    let table = analyse_parallel(&session.trial, model, &session.choice.selection())
+        .map_err(|e| e.to_string())?;
     session.analysed = Some(Arc::new(Analysed::new(table)));
     Ok(())
 }

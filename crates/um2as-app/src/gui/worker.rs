@@ -5,7 +5,7 @@
 use super::analysed::Analysed;
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
-use um2as_core::analysis::{Selection, analyse};
+use um2as_core::analysis::{Selection, analyse_parallel};
 use um2as_core::model::BodyModel;
 use um2as_core::trial::Trial;
 
@@ -32,7 +32,7 @@ impl Job {
         let joints = selection.joints.len();
         let (t, m) = (Arc::clone(&trial), Arc::clone(&model));
         let work = move || {
-            let result = analyse(&t, &m, &selection)
+            let result = analyse_parallel(&t, &m, &selection)
                 .map(Analysed::new)
                 .map_err(|e| e.to_string());
             // The app may have dropped the job (Cancel, another trial): nobody to tell.

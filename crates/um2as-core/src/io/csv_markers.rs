@@ -46,8 +46,9 @@
 //! ```
 
 use super::text::{
-    Fields, FrameNumbers, RateError, TextError, TextErrorKind, infinite, lines, rate_from_times,
-    shorten, strip_bom, trim, unwritable, writable_label,
+    Fields, FrameNumbers, LineSource, Lines, RateError, ReadLines, TextError, TextErrorKind,
+    end_of_row, infinite, push_markers, rate_from_times, row_number, shorten, strip_bom, trim,
+    unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -78,14 +79,22 @@ pub enum CsvMarkersError {
     Trial(#[from] TrialError),
 }
 
-/// Reads a marker CSV file.
+/// Reads a marker CSV file from a stream, in blocks of a few MiB, parsing rows as they arrive
+/// (the reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
+/// parser as [`parse`], with the same errors.
+///
+/// ```
+/// use um2as_core::io::csv_markers::{self, ReadOptions};
+/// let text = "frame,time,C7_x_mm,C7_y_mm,C7_z_mm\n1,0,1,2,3\n2,0.01,4,5,6\n";
+/// let trial = csv_markers::read(text.as_bytes(), &ReadOptions::default()).unwrap();
+/// assert_eq!((trial.frames(), trial.rate_hz()), (2, 100.0));
+/// ```
 ///
 /// # Errors
-/// [`CsvMarkersError`] naming the line and field of the first problem.
-pub fn read(mut reader: impl Read, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes)?;
-    parse(&bytes, options)
+/// [`CsvMarkersError`] naming the line and field of the first problem, or
+/// [`CsvMarkersError::Io`] when reading fails.
+pub fn read(reader: impl Read, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
+    parse_lines(&mut ReadLines::new(reader).skip_bom(), options)
 }
 
 /// A coordinate column's name split into label, axis (0, 1, 2) and unit suffix.
@@ -201,8 +210,13 @@ fn header(line: &[u8], options: &ReadOptions) -> Result<(Vec<String>, LengthUnit
 /// # Errors
 /// [`CsvMarkersError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
-    let mut it = lines(strip_bom(bytes));
-    let (_, head) = it.next().ok_or_else(|| {
+    parse_lines(&mut Lines::new(strip_bom(bytes)), options)
+}
+
+/// The one parser behind [`parse`] and [`read`].
+fn parse_lines(src: &mut impl LineSource, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
+    let capacity = src.remaining_hint() / 8;
+    let (_, head) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             1,
             TextErrorKind::UnexpectedEnd {
@@ -213,49 +227,22 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersErr
     let (labels, unit) = header(head, options)?;
     let markers = labels.len();
     let fields = 2 + 3 * markers;
-    let mut positions = Vec::with_capacity(bytes.len() / 8);
+    let mut positions = Vec::with_capacity(capacity);
     let mut frames = FrameNumbers::default();
     let (mut times, mut rows) = (Vec::new(), Vec::new());
-    for (n, l) in it {
+    while let Some((n, l)) = src.next_line()? {
         if trim(l).is_empty() {
             continue;
         }
         let mut f = Fields::new(l, b',', n);
-        let number = |f: &mut Fields<'_>| match f.next_number() {
-            Some(v) => v,
-            None => Err(TextError::at(
-                n,
-                TextErrorKind::FieldCount {
-                    expected: fields,
-                    found: f.field(),
-                },
-            )),
-        };
-        frames.check(number(&mut f)?, n, 1)?;
-        let t = number(&mut f)?;
+        frames.check(row_number(&mut f, fields)?, n, 1)?;
+        let t = row_number(&mut f, fields)?;
         if options.rate_hz.is_none() {
             times.push(t);
             rows.push(n);
         }
-        for _ in 0..markers {
-            let p = [number(&mut f)?, number(&mut f)?, number(&mut f)?];
-            if p.iter().any(|v| v.is_nan()) {
-                positions.extend_from_slice(&[f64::NAN; 3]);
-            } else {
-                positions.extend_from_slice(&p);
-            }
-        }
-        if f.next_field().is_some() {
-            f.last_filled();
-            return Err(TextError::at(
-                n,
-                TextErrorKind::FieldCount {
-                    expected: fields,
-                    found: f.field(),
-                },
-            )
-            .into());
-        }
+        push_markers(&mut f, markers, fields, &mut positions)?;
+        end_of_row(&mut f, fields)?;
     }
     let rate_hz = match options.rate_hz {
         Some(r) => r,

@@ -23,7 +23,10 @@
 //!   too). The `frame` and `time` columns are written for people; reading checks that they are
 //!   numbers but takes time from the rate.
 
-use super::text::{TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim};
+use super::text::{
+    Fields, LineSource, Lines, ReadLines, TextError, TextErrorKind, end_of_row, parse_number,
+    push_markers, push_number, row_number, shorten, trim,
+};
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
 use std::io::{Read, Write};
@@ -45,26 +48,24 @@ pub enum TdcError {
 /// The magic word on line 1.
 pub const MAGIC: &str = "UM2AS-TDC";
 
-/// Reads a TDC file.
+/// Reads a TDC file from a stream, in blocks of a few MiB, parsing rows as they arrive (the
+/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
+/// parser as [`parse`], with the same errors.
 ///
 /// # Errors
-/// [`TdcError`] naming the line and field of the first problem.
-pub fn read(mut reader: impl Read) -> Result<Trial, TdcError> {
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes)?;
-    parse(&bytes)
+/// [`TdcError`] naming the line and field of the first problem, or [`TdcError::Io`] when
+/// reading fails.
+pub fn read(reader: impl Read) -> Result<Trial, TdcError> {
+    parse_lines(&mut ReadLines::new(reader))
 }
 
 fn text(bytes: &[u8], line: usize) -> Result<&str, TextError> {
     std::str::from_utf8(bytes).map_err(|_| TextError::at(line, TextErrorKind::NotUtf8))
 }
 
-fn header_value<'a>(
-    it: &mut impl Iterator<Item = (usize, &'a [u8])>,
-    key: &str,
-) -> Result<(usize, &'a str), TextError> {
+fn header_value<'a>(src: &'a mut impl LineSource, key: &str) -> Result<(usize, &'a str), TdcError> {
     let expected = || format!("'{key}<TAB>value'");
-    let (n, l) = it.next().ok_or_else(|| {
+    let (n, l) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             0,
             TextErrorKind::UnexpectedEnd {
@@ -82,7 +83,8 @@ fn header_value<'a>(
                 expected: expected(),
                 found: shorten(l),
             },
-        )),
+        )
+        .into()),
     }
 }
 
@@ -101,8 +103,13 @@ fn header_value<'a>(
 /// # Errors
 /// [`TdcError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
-    let mut it = lines(bytes);
-    let (n, first) = it.next().ok_or_else(|| {
+    parse_lines(&mut Lines::new(bytes))
+}
+
+/// The one parser behind [`parse`] and [`read`].
+fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
+    let capacity = src.remaining_hint() / 8;
+    let (n, first) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             1,
             TextErrorKind::UnexpectedEnd {
@@ -121,7 +128,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
         )
         .into());
     }
-    let (n, rate) = header_value(&mut it, "rate_hz")?;
+    let (n, rate) = header_value(src, "rate_hz")?;
     let rate_hz = parse_number(rate.as_bytes())
         .filter(|r| *r > 0.0 && r.is_normal())
         .ok_or_else(|| {
@@ -134,7 +141,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
                 )),
             )
         })?;
-    let (n, unit) = header_value(&mut it, "unit")?;
+    let (n, unit) = header_value(src, "unit")?;
     let unit = LengthUnit::parse(unit).ok_or_else(|| {
         TextError::at_field(
             n,
@@ -145,7 +152,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
             )),
         )
     })?;
-    let (n, ff) = header_value(&mut it, "first_frame")?;
+    let (n, ff) = header_value(src, "first_frame")?;
     let first_frame: u32 = ff.parse().map_err(|_| {
         TextError::at_field(
             n,
@@ -156,7 +163,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
             )),
         )
     })?;
-    let (n, head) = it.next().ok_or_else(|| {
+    let (n, head) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             5,
             TextErrorKind::UnexpectedEnd {
@@ -166,46 +173,17 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
     })?;
     let labels = header_labels(text(head, n)?, n)?;
     let fields = 2 + 3 * labels.len();
-    let mut positions = Vec::with_capacity(bytes.len() / 8);
-    for (n, l) in it {
+    let markers = labels.len();
+    let mut positions = Vec::with_capacity(capacity);
+    while let Some((n, l)) = src.next_line()? {
         if trim(l).is_empty() {
             continue;
         }
-        let mut count = 0;
-        for (k, f) in l.split(|b| *b == b'\t').enumerate() {
-            count += 1;
-            if k >= fields {
-                continue;
-            }
-            let v = parse_number(f).ok_or_else(|| {
-                TextError::at_field(
-                    n,
-                    k + 1,
-                    TextErrorKind::NotANumber {
-                        found: shorten(&String::from_utf8_lossy(f)),
-                    },
-                )
-            })?;
-            if k >= 2 {
-                positions.push(v);
-            }
-        }
-        if count != fields {
-            return Err(TextError::at(
-                n,
-                TextErrorKind::FieldCount {
-                    expected: fields,
-                    found: count,
-                },
-            )
-            .into());
-        }
-    }
-    // A marker missing in any coordinate is missing in all three (the Trial convention).
-    for p in positions.chunks_exact_mut(3) {
-        if p.iter().any(|v| v.is_nan()) {
-            p.fill(f64::NAN);
-        }
+        let mut f = Fields::new(l, b'\t', n);
+        row_number(&mut f, fields)?; // frame and time: numbers, unused (the rate gives times)
+        row_number(&mut f, fields)?;
+        push_markers(&mut f, markers, fields, &mut positions)?;
+        end_of_row(&mut f, fields)?;
     }
     Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(first_frame))
 }

@@ -1,5 +1,9 @@
-//! Shared pieces of the text formats: positions in errors, number parsing, and shortest
-//! round-trip number formatting.
+//! Shared pieces of the text formats: positions in errors, lines from memory or a stream,
+//! number parsing, and shortest round-trip number formatting.
+
+mod lines;
+
+pub use lines::{LineSource, Lines, ReadLines};
 
 /// A parse error in a text file, at a 1-based line and (where known) 1-based field.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -149,19 +153,9 @@ pub fn push_uint(out: &mut Vec<u8>, mut n: u64) {
     out.extend_from_slice(&digits[k..]);
 }
 
-/// Splits a byte buffer into lines (without `\n` or `\r\n`), numbered from 1.
-pub fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
-    let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
-    let mut it = (!bytes.is_empty())
-        .then(|| body.split(|b| *b == b'\n'))
-        .into_iter()
-        .flatten();
-    let mut n = 0;
-    std::iter::from_fn(move || {
-        let l = it.next()?;
-        n += 1;
-        Some((n, l.strip_suffix(b"\r").unwrap_or(l)))
-    })
+/// Splits a byte buffer into lines (without `\n` or `\r\n`), numbered from 1: [`Lines`].
+pub fn lines(bytes: &[u8]) -> Lines<'_> {
+    Lines::new(bytes)
 }
 
 /// The bytes without a leading UTF-8 byte-order mark (spreadsheets write one in "CSV UTF-8").
@@ -312,6 +306,64 @@ impl<'a> Fields<'a> {
         let found = shorten(&String::from_utf8_lossy(trim(&s[..end])));
         TextError::at_field(self.line, self.field, TextErrorKind::NotANumber { found })
     }
+}
+
+/// The next field of a data row as a number; past the row's last field, a
+/// [`TextErrorKind::FieldCount`] error at its line (the row should have `expected` fields).
+#[inline]
+pub(crate) fn row_number(f: &mut Fields<'_>, expected: usize) -> Result<f64, TextError> {
+    match f.next_number() {
+        Some(v) => v,
+        None => Err(TextError::at(
+            f.line(),
+            TextErrorKind::FieldCount {
+                expected,
+                found: f.field(),
+            },
+        )),
+    }
+}
+
+/// Parses `markers` × (x, y, z) from a data row's next fields into `positions`, a marker with
+/// any coordinate missing as missing in all three (the [`crate::trial::Trial`] convention).
+/// The marker layout that TDC, TRC and marker CSV share.
+#[inline]
+pub(crate) fn push_markers(
+    f: &mut Fields<'_>,
+    markers: usize,
+    expected: usize,
+    positions: &mut Vec<f64>,
+) -> Result<(), TextError> {
+    for _ in 0..markers {
+        let p = [
+            row_number(f, expected)?,
+            row_number(f, expected)?,
+            row_number(f, expected)?,
+        ];
+        if p.iter().any(|v| v.is_nan()) {
+            positions.extend_from_slice(&[f64::NAN; 3]);
+        } else {
+            positions.extend_from_slice(&p);
+        }
+    }
+    Ok(())
+}
+
+/// Checks that a data row has no field left; otherwise a [`TextErrorKind::FieldCount`] error
+/// at its line with the row's number of fields.
+#[inline]
+pub(crate) fn end_of_row(f: &mut Fields<'_>, expected: usize) -> Result<(), TextError> {
+    if f.next_field().is_none() {
+        return Ok(());
+    }
+    while f.next_field().is_some() {}
+    Err(TextError::at(
+        f.line(),
+        TextErrorKind::FieldCount {
+            expected,
+            found: f.field(),
+        },
+    ))
 }
 
 /// Why [`rate_from_times`] found no constant sample rate.

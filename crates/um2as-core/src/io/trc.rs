@@ -54,8 +54,9 @@
 //! ```
 
 use super::text::{
-    Fields, FrameNumbers, TextError, TextErrorKind, as_whole, infinite, lines, parse_number,
-    push_number, push_uint, shorten, strip_bom, trim, unwritable, writable_label,
+    Fields, FrameNumbers, LineSource, Lines, ReadLines, TextError, TextErrorKind, as_whole,
+    infinite, parse_number, push_markers, push_number, push_uint, row_number, shorten, strip_bom,
+    trim, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -134,26 +135,28 @@ pub const HEADER_KEYS: [&str; 8] = [
     "OrigNumFrames",
 ];
 
-/// Reads a TRC file.
+/// Reads a TRC file from a stream, in blocks of a few MiB, parsing rows as they arrive (the
+/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
+/// parser as [`parse`], with the same errors.
 ///
 /// # Errors
-/// [`TrcError`] naming the line and field of the first problem.
-pub fn read(mut reader: impl Read) -> Result<TrcFile, TrcError> {
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes)?;
-    parse(&bytes)
+/// [`TrcError`] naming the line and field of the first problem, or [`TrcError::Io`] when
+/// reading fails.
+pub fn read(reader: impl Read) -> Result<TrcFile, TrcError> {
+    parse_lines(&mut ReadLines::new(reader).skip_bom())
 }
 
 fn text(bytes: &[u8], line: usize) -> Result<&str, TextError> {
     std::str::from_utf8(bytes).map_err(|_| TextError::at(line, TextErrorKind::NotUtf8))
 }
 
+/// The next header line, which should be line `line` and hold `expected`.
 fn next_line<'a>(
-    it: &mut impl Iterator<Item = (usize, &'a [u8])>,
+    src: &'a mut impl LineSource,
     line: usize,
     expected: &str,
-) -> Result<&'a str, TextError> {
-    let (n, l) = it.next().ok_or_else(|| {
+) -> Result<&'a str, TrcError> {
+    let (n, l) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             line,
             TextErrorKind::UnexpectedEnd {
@@ -161,7 +164,7 @@ fn next_line<'a>(
             },
         )
     })?;
-    text(l, n)
+    Ok(text(l, n)?)
 }
 
 /// The non-empty tab-separated fields of a line, each with its 1-based field number.
@@ -323,8 +326,13 @@ fn coordinate_names(line: &str, n: usize, markers: usize) -> Result<(), TextErro
 /// # Errors
 /// [`TrcError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
-    let mut it = lines(strip_bom(bytes));
-    let first = next_line(&mut it, 1, "'PathFileType' on line 1")?;
+    parse_lines(&mut Lines::new(strip_bom(bytes)))
+}
+
+/// The one parser behind [`parse`] and [`read`].
+fn parse_lines(src: &mut impl LineSource) -> Result<TrcFile, TrcError> {
+    let capacity = src.remaining_hint() / 8;
+    let first = next_line(src, 1, "'PathFileType' on line 1")?;
     if first.split_whitespace().next() != Some("PathFileType") {
         return Err(TextError::at(
             1,
@@ -336,49 +344,28 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
         .into());
     }
     let file_name = first.split('\t').nth(3).unwrap_or("").trim().to_owned();
-    let keys = next_line(&mut it, 2, "the header keys on line 2")?;
-    let values = next_line(&mut it, 3, "the header values on line 3")?;
-    let head = header(keys, values)?;
+    let keys = next_line(src, 2, "the header keys on line 2")?.to_owned();
+    let values = next_line(src, 3, "the header values on line 3")?;
+    let head = header(&keys, values)?;
     let labels = marker_labels(
-        next_line(
-            &mut it,
-            4,
-            "'Frame#', 'Time' and the marker labels on line 4",
-        )?,
+        next_line(src, 4, "'Frame#', 'Time' and the marker labels on line 4")?,
         head.num_markers,
     )?;
     let markers = labels.len();
-    coordinate_names(next_line(&mut it, 5, "'X1 Y1 Z1 …' on line 5")?, 5, markers)?;
+    coordinate_names(next_line(src, 5, "'X1 Y1 Z1 …' on line 5")?, 5, markers)?;
 
     let fields = 2 + 3 * markers;
-    let mut positions = Vec::with_capacity(bytes.len() / 8);
+    let mut positions = Vec::with_capacity(capacity);
     let mut frames = FrameNumbers::default();
     let mut rows = 0;
-    for (n, l) in it {
+    while let Some((n, l)) = src.next_line()? {
         if trim(l).is_empty() {
             continue;
         }
         let mut f = Fields::new(l, b'\t', n);
-        let number = |f: &mut Fields<'_>| match f.next_number() {
-            Some(v) => v,
-            None => Err(TextError::at(
-                n,
-                TextErrorKind::FieldCount {
-                    expected: fields,
-                    found: f.field(),
-                },
-            )),
-        };
-        frames.check(number(&mut f)?, n, 1)?;
-        number(&mut f)?; // time: a number, unused (the rate gives times)
-        for _ in 0..markers {
-            let p = [number(&mut f)?, number(&mut f)?, number(&mut f)?];
-            if p.iter().any(|v| v.is_nan()) {
-                positions.extend_from_slice(&[f64::NAN; 3]);
-            } else {
-                positions.extend_from_slice(&p);
-            }
-        }
+        frames.check(row_number(&mut f, fields)?, n, 1)?;
+        row_number(&mut f, fields)?; // time: a number, unused (the rate gives times)
+        push_markers(&mut f, markers, fields, &mut positions)?;
         if let Some(last) = f.last_filled() {
             return Err(TextError::at(
                 n,
