@@ -36,6 +36,7 @@ grep -E 'Elapsed|Maximum resident' "$WORK/time.txt" >&2
 value() { awk -v k="$1" '$1 == "RESULT" && $2 == k { print $3 }' "$2"; }
 B="$WORK/bench.txt"
 analysis=$(value analysis "$B")
+analysis_par=$(value analysis_parallel "$B")
 tdc=$(value tdc_parse "$B")
 csv=$(value csv_parse "$B")
 csv_read=$(value csv_read "$B")
@@ -70,7 +71,7 @@ mem_mb=$(f "%.0f" "$trial_mem / 1048576")
 file_mb=$(f "%.0f" "$trial_bytes / 1048576")
 rss_ratio=$(f "%.2f" "$rss_kb * 1024 / $trial_mem")
 est_parse=$(f "%.2f" "$trial_bytes / 1e6 / $csv_read")
-est_analysis=$(f "%.2f" "$FRAMES * $joints / 1e6 / $analysis")
+est_analysis=$(f "%.2f" "$FRAMES * $joints / 1e6 / $analysis_par")
 est_write=$(f "%.2f" "$angle_mb / $write")
 est_rest=$(f "%.2f" "$wall - $est_parse - $est_analysis - $est_write")
 
@@ -88,7 +89,7 @@ when the report was written: $load (other work on the machine slows every figure
 $mem_mb MiB of positions in memory, $file_mb MiB as marker CSV.
 
 In-memory figures come from \`cargo bench -p um2as-app --bench cli_pipeline\` (median of 3 runs;
-calibration: median of 101), single thread. Reference figures are the issue's, measured on this
+calibration: median of 101), single thread unless the row says otherwise. Reference figures are the issue's, measured on this
 machine class; "ratio" is um2as ÷ reference (higher is better; for times, reference ÷ um2as).
 
 | step | um2as | target | met | reference | ratio |
@@ -96,6 +97,7 @@ machine class; "ratio" is um2as ÷ reference (higher is better; for times, refer
 | markers → joint angles (\`analysis::analyse\`) | $(f "%.2f" "$analysis") M joint-frames/s | ≥ 30 | $(ok "$analysis >= 30") | numpy closed form 2.7 M | $(f "%.2f" "$analysis / 2.7") |
 | | | | | scipy \`as_euler\` 1.2 M | $(f "%.2f" "$analysis / 1.2") |
 | | | | | Kinetics Toolkit 0.07 M | $(f "%.0f" "$analysis / 0.07") |
+| markers → joint angles, all $cores cores (\`analysis::analyse_parallel\`) | $(f "%.2f" "$analysis_par") M joint-frames/s | | | numpy closed form 2.7 M | $(f "%.2f" "$analysis_par / 2.7") |
 | TDC parse | $(f "%.0f" "$tdc") MB/s | ≥ 300 | $(ok "$tdc >= 300") | | |
 | CSV markers parse | $(f "%.0f" "$csv") MB/s | ≥ 300 | $(ok "$csv >= 300") | | |
 | TRC parse | $(f "%.0f" "$trc") MB/s | ≥ 300 | $(ok "$trc >= 300") | | |
@@ -119,7 +121,7 @@ machine class; "ratio" is um2as ÷ reference (higher is better; for times, refer
 | stage | seconds |
 |---|---:|
 | read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv_read") MB/s, \`csv_markers::read\` from memory) | $est_parse |
-| analysis ($FRAMES × $joints joint-frames) | $est_analysis |
+| analysis ($FRAMES × $joints joint-frames, \`analyse_parallel\` as the command runs it) | $est_analysis |
 | write the angle CSV ($(f "%.0f" "$angle_mb") MB) | $est_write |
 | the rest: wall time minus the above (reading the file, page faults, fsync, rename; negative when the bench ran on a busier machine than the whole process) | $est_rest |
 

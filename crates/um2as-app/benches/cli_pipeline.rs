@@ -17,7 +17,7 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use um2as_core::analysis::{Selection, analyse};
+use um2as_core::analysis::{Selection, analyse, analyse_parallel};
 use um2as_core::dlt::{self, ControlPoint};
 use um2as_core::io::{angles_csv, c3d, csv_markers, tdc, trc};
 use um2as_core::model::builtin;
@@ -156,6 +156,15 @@ fn analysis(trial: &Trial, runs: usize) {
         joint_frames / d.as_secs_f64() / 1e6,
         "M joint-frames/s",
         "markers -> joint angles (analyse, 1 thread)",
+    );
+    let d = median(runs, || {
+        analyse_parallel(trial, &model, &selection).expect("the trial fits")
+    });
+    report(
+        "analysis_parallel",
+        joint_frames / d.as_secs_f64() / 1e6,
+        "M joint-frames/s",
+        "markers -> joint angles (analyse_parallel, all cores)",
     );
     let table = analyse(trial, &model, &selection).expect("the trial fits");
     let mut out = Vec::new();
