@@ -51,7 +51,7 @@ impl Selection {
 }
 
 /// Why an analysis could not run. Per-frame problems (missing markers, collinear markers) are
-/// not errors: they are NaN angles with [`Flags`].
+/// not errors: they are NaN angles with [`Flags`](crate::angle_table::Flags).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     /// The selection names a joint the model does not have.

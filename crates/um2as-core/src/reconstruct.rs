@@ -3,7 +3,7 @@
 
 use crate::dlt::Camera;
 use crate::trial::{Trial, TrialError};
-use crate::triangulate::{TriangulationError, triangulate};
+use crate::triangulate::batch;
 use crate::units::LengthUnit;
 
 /// One camera's image coordinates of every marker: `frames × markers × (u, v)` in pixels,
@@ -76,6 +76,27 @@ pub struct Reconstruction {
 /// Triangulates every marker-frame seen by at least two cameras; the others are missing (NaN)
 /// and counted.
 ///
+/// Each marker-frame gets exactly (to the bit) what
+/// [`triangulate`](crate::triangulate::triangulate) gives for its views; the marker-frames are
+/// processed in SIMD-friendly chunks, in one thread.
+///
+/// ```
+/// use um2as_core::dlt::Camera;
+/// use um2as_core::reconstruct::{Views, reconstruct};
+/// use um2as_core::units::LengthUnit;
+/// let a = Camera { l: [1000.0, 0.0, 0.0, 320.0, 0.0, 1000.0, 0.0, 240.0, 0.0, 0.0, 0.4] };
+/// let b = Camera { l: [0.0, 0.0, 1000.0, 320.0, 0.0, 1000.0, 0.0, 240.0, -0.4, 0.0, 0.0] };
+/// let p = [0.1, 0.2, 0.3];
+/// // One marker, two frames; camera b misses it in the second.
+/// let view = |uv: Vec<f64>| Views { labels: vec!["M".into()], rate_hz: 100.0, uv };
+/// let [ua, va] = a.project(p).unwrap();
+/// let [ub, vb] = b.project(p).unwrap();
+/// let views = [view(vec![ua, va, ua, va]), view(vec![ub, vb, f64::NAN, f64::NAN])];
+/// let rec = reconstruct(&[a, b], &views, LengthUnit::Metre).unwrap();
+/// assert!((rec.trial.position(0, 0)[2] - 0.3).abs() < 1e-12 && rec.rms_px[0] < 1e-9);
+/// assert!(rec.trial.position(1, 0)[0].is_nan() && rec.too_few_views == 1);
+/// ```
+///
 /// # Errors
 /// [`ReconstructError`] when cameras and views do not match.
 pub fn reconstruct(
@@ -98,36 +119,16 @@ pub fn reconstruct(
             return Err(ReconstructError::Inconsistent { index });
         }
     }
-    let (frames, markers) = (first.frames(), first.labels.len());
-    let mut xyz = Vec::with_capacity(frames * markers * 3);
-    let mut rms_px = Vec::with_capacity(frames * markers);
-    let (mut too_few_views, mut degenerate) = (0, 0);
-    let mut obs: Vec<(Camera, [f64; 2])> = Vec::with_capacity(cameras.len());
-    for f in 0..frames {
-        for m in 0..markers {
-            obs.clear();
-            obs.extend(cameras.iter().zip(views).map(|(c, v)| (*c, v.get(f, m))));
-            match triangulate(&obs) {
-                Ok(t) => {
-                    xyz.extend_from_slice(&t.point);
-                    rms_px.push(t.rms_px);
-                }
-                Err(e) => {
-                    match e {
-                        TriangulationError::TooFewViews { .. } => too_few_views += 1,
-                        TriangulationError::Degenerate => degenerate += 1,
-                    }
-                    xyz.extend_from_slice(&[f64::NAN; 3]);
-                    rms_px.push(f64::NAN);
-                }
-            }
-        }
-    }
+    let n = first.frames() * first.labels.len();
+    let uv: Vec<&[f64]> = views.iter().map(|v| &v.uv[..2 * n]).collect();
+    let mut xyz = vec![0.0; 3 * n];
+    let mut rms_px = vec![0.0; n];
+    let failures = batch::triangulate_all(cameras, &uv, &mut xyz, &mut rms_px);
     let trial = Trial::new(first.labels.clone(), first.rate_hz, unit, xyz)?;
     Ok(Reconstruction {
         trial,
         rms_px,
-        too_few_views,
-        degenerate,
+        too_few_views: failures.too_few_views,
+        degenerate: failures.degenerate,
     })
 }

@@ -4,8 +4,13 @@
 //! Each camera that sees the marker gives two linear equations in (x, y, z) (eq. 2.7); views
 //! where the marker is missing (NaN image coordinates) are skipped. The normal equations of the
 //! stacked system (eq. 2.11) are solved directly.
+//!
+//! [`triangulate`] reconstructs one marker-frame; [`crate::reconstruct::reconstruct`] runs the
+//! same arithmetic over many marker-frames at once, with bit-identical results.
 
 use crate::dlt::Camera;
+
+pub(crate) mod batch;
 
 /// A reconstructed marker.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,16 +100,28 @@ pub fn triangulate(views: &[(Camera, [f64; 2])]) -> Result<Triangulated, Triangu
     })
 }
 
+/// The determinant of a 3×3 matrix, by cofactors along the first row (shared with [`batch`],
+/// whose results must stay bit-identical to [`triangulate`]'s).
+#[inline(always)]
+fn det3(m: &[[f64; 3]; 3]) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+
+/// Whether a 3×3 system with determinant `d` and largest absolute entry `scale` counts as
+/// singular ([`TriangulationError::Degenerate`]): `d` not finite, or `|d| ≤ 10⁻¹⁴·scale³`
+/// (a determinant negligible against the largest it could have with entries of that size).
+#[inline(always)]
+fn singular(d: f64, scale: f64) -> bool {
+    !d.is_finite() || d.abs() <= 1e-14 * scale.powi(3)
+}
+
 /// Solves a symmetric 3×3 system by Cramer's rule; `None` when it is numerically singular.
 fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(a);
+    let d = det3(a);
     let scale: f64 = a.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
-    if !d.is_finite() || d.abs() <= 1e-14 * scale.powi(3) {
+    if singular(d, scale) {
         return None;
     }
     let mut out = [0.0; 3];
@@ -113,7 +130,7 @@ fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
         for row in 0..3 {
             m[row][col] = b[row];
         }
-        *slot = det(&m) / d;
+        *slot = det3(&m) / d;
     }
     Some(out)
 }
