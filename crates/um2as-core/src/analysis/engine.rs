@@ -19,9 +19,9 @@ use nalgebra::Matrix3;
 use rayon::prelude::*;
 use std::ops::Range;
 
-/// Frames per chunk: a chunk's buffers (about 1.4 MB for the whole-body model) stay in a
+/// Frames per chunk: a chunk's buffers (about 0.7 MB for the whole-body model) stay in a
 /// core's L2 cache.
-const CHUNK: usize = 512;
+const CHUNK: usize = 256;
 
 /// A joint, resolved against the trial.
 pub(super) struct PlannedJoint {
