@@ -6,6 +6,9 @@
 //! 2. per joint: the sequential continuity choice over the batch's chunks in order;
 //! 3. per chunk: the chosen angles, signed, and the flags into the table's rows.
 //!
+//! On one thread the phases are fused per chunk instead: each joint in turn goes from its
+//! decomposition to its rows while its buffers are in the L1 cache (same operations, same order).
+//!
 //! Phases 1 and 3 are independent across chunks and phase 2 across joints, so each may run in
 //! parallel (rayon); the operations and their order do not depend on that, so the result is
 //! the same to the last bit with one thread or many.
@@ -141,7 +144,14 @@ pub(super) fn run(
                 lanes: MarkerLanes::new(trial.markers(), CHUNK),
                 frame: Vec::with_capacity(3 * trial.markers()),
             },
-            joints: (0..planned.len()).map(|_| JointLanes::new()).collect(),
+            // On one thread the joints take turns with one set of lanes.
+            joints: (0..if threads == Threads::One {
+                1
+            } else {
+                planned.len()
+            })
+                .map(|_| JointLanes::new())
+                .collect(),
         })
         .collect();
     let mut by_joint: Vec<Vec<JointLanes>> = (0..planned.len())
@@ -150,6 +160,25 @@ pub(super) fn run(
     let j = planned.len();
     table.angles.resize(3 * j * range.len(), f64::NAN);
     table.flags.resize(j * range.len(), Flags::NONE);
+    if threads == Threads::One {
+        let Some(c) = chunks.first_mut() else { return };
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + CHUNK).min(range.end);
+            c.segments.frames = start..end;
+            let rows = (start - range.start)..(end - range.start);
+            c.work(
+                &shared,
+                Mode::Fused {
+                    planned: &mut *planned,
+                    angles: &mut table.angles[3 * j * rows.start..3 * j * rows.end],
+                    flags: &mut table.flags[j * rows.start..j * rows.end],
+                },
+            );
+            start = end;
+        }
+        return;
+    }
     let mut start = range.start;
     while start < range.end {
         let first_row = start - range.start;
@@ -165,7 +194,7 @@ pub(super) fn run(
         let batch = &mut chunks[..used];
         let rows = start - range.start - first_row;
         // Phase 1.
-        for_each(threads, batch, |c| c.prepare(&shared));
+        for_each(threads, batch, |c| c.work(&shared, Mode::Prepare));
         // Phase 2: each joint's lanes move out of their chunks, for a pass over them in order.
         for c in batch.iter_mut() {
             for (lanes, jl) in by_joint.iter_mut().zip(c.joints.drain(..)) {
@@ -224,36 +253,48 @@ fn for_each<T: Send>(threads: Threads, items: &mut [T], f: impl Fn(&mut T) + Syn
     }
 }
 
+/// What [`Chunk::work`] does after building the segments.
+enum Mode<'a> {
+    /// Phase 1 only: each joint's principal solutions and prepass, into its own lanes.
+    Prepare,
+    /// On one thread: each joint in turn, through one set of lanes, from its decomposition to
+    /// its rows of the table (this chunk's rows), while its lanes are in the L1 cache.
+    Fused {
+        planned: &'a mut [PlannedJoint],
+        angles: &'a mut [f64],
+        flags: &'a mut [Flags],
+    },
+}
+
 impl Chunk {
-    /// Phase 1, with the bulk loops compiled for AVX2 when the CPU has it. The same operations
-    /// in the same order, only in wider registers (Rust never fuses a multiply and an add), so
-    /// the result is the same to the last bit; `tests/bulk_equivalence.rs` checks it.
-    fn prepare(&mut self, shared: &Shared<'_>) {
+    /// The chunk's work, with the bulk loops compiled for AVX2 when the CPU has it. The same
+    /// operations in the same order, only in wider registers (Rust never fuses a multiply and
+    /// an add), so the result is the same to the last bit; `tests/bulk_equivalence.rs` checks
+    /// it.
+    fn work(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         #[cfg(target_arch = "x86_64")]
         if shared.vectors == Vectors::Detect && std::arch::is_x86_feature_detected!("avx2") {
             #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2
-            // SAFETY: `prepare_avx2` only needs AVX2, which the check above found.
+            // SAFETY: `work_avx2` only needs AVX2, which the check above found.
             unsafe {
-                self.prepare_avx2(shared);
+                self.work_avx2(shared, mode);
             }
             return;
         }
-        self.prepare_body(shared);
+        self.work_body(shared, mode);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn prepare_avx2(&mut self, shared: &Shared<'_>) {
-        self.prepare_body(shared);
+    fn work_avx2(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
+        self.work_body(shared, mode);
     }
 
-    /// Segment rotations, then each full joint's principal solutions and prepass. Inlined into
-    /// both entry points, with the bulk loops it calls, so each is compiled for its
-    /// instructions.
+    /// Segment rotations, then the joints as `mode` says. Inlined into both entry points, with
+    /// the bulk loops it calls, so each is compiled for its instructions.
     #[inline(always)]
-    fn prepare_body(&mut self, shared: &Shared<'_>) {
+    fn work_body(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         let seg = &mut self.segments;
-        let n = seg.frames.len();
         seg.lanes.load(shared.trial.positions(), seg.frames.clone());
         for (s, r) in shared.resolved.iter().enumerate() {
             r.build_rotations(
@@ -263,68 +304,106 @@ impl Chunk {
                 &mut seg.frame,
             );
         }
-        for (plan, jl) in shared.joints.iter().zip(&mut self.joints) {
-            for (t, v) in jl.valid[..n].iter_mut().enumerate() {
-                *v = failed(seg, plan, t).is_none();
-            }
-            if !plan.full {
-                continue;
-            }
-            let d = lanes9(&seg.rotations[plan.distal], n);
-            let (phi, rest) = jl.first.split_at_mut(CHUNK);
-            let (theta, psi) = rest.split_at_mut(CHUNK);
-            let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
-            match plan.proximal {
-                Some(p) => {
-                    let p = lanes9(&seg.rotations[p], n);
-                    plan.sequence.first_solutions_relative(p, d, out, lock);
+        let seg = &self.segments;
+        match mode {
+            Mode::Prepare => {
+                for (plan, jl) in shared.joints.iter().zip(&mut self.joints) {
+                    joint_bulk(seg, plan, jl);
                 }
-                None => plan.sequence.first_solutions(d, out, lock),
             }
-            prepass(
-                plan.sequence.is_proper_euler(),
-                [&phi[..n], &theta[..n], &psi[..n]],
-                &jl.lock[..n],
-                &jl.valid[..n],
-                &mut jl.plain[..n],
-                &mut jl.bits[..n],
-            );
+            Mode::Fused {
+                planned,
+                angles,
+                flags,
+            } => {
+                let j = shared.joints.len();
+                let jl = &mut self.joints[0];
+                for (jn, (plan, pj)) in shared.joints.iter().zip(planned).enumerate() {
+                    joint_bulk(seg, plan, jl);
+                    track(&mut pj.tracker, plan, jl, seg);
+                    write_joint(seg, (jn, j), plan, jl, angles, flags);
+                }
+            }
         }
     }
 
     /// Phase 3: this chunk's rows (frame-major, then joint; 3 angles per joint-frame).
     fn write(&self, joints: &[JointPlan], angles: &mut [f64], flags: &mut [Flags]) {
-        let n = self.segments.frames.len();
         let j = joints.len();
         for (jn, (plan, jl)) in joints.iter().zip(&self.joints).enumerate() {
-            let [s0, s1, s2] = plan.signs;
-            let (c_phi, rest) = jl.chosen.split_at(CHUNK);
-            let (c_theta, c_psi) = rest.split_at(CHUNK);
-            for t in 0..n {
-                let at = t * j + jn;
-                let out = &mut angles[3 * at..3 * at + 3];
-                if !jl.valid[t] {
-                    out.fill(f64::NAN);
-                    flags[at] = failed(&self.segments, plan, t).map_or(Flags::NONE, flag_of);
-                    continue;
-                }
-                out[0] = c_phi[t] * s0;
-                out[1] = c_theta[t] * s1;
-                out[2] = c_psi[t] * s2;
-                let bits = jl.bits[t];
-                let lock = if bits & GIMBAL_LOCK != 0 {
-                    Flags::GIMBAL_LOCK
-                } else {
-                    Flags::NONE
-                };
-                let near = if bits & NEAR_LOCK != 0 {
-                    Flags::NEAR_GIMBAL_LOCK
-                } else {
-                    Flags::NONE
-                };
-                flags[at] = lock.with(near);
-            }
+            write_joint(&self.segments, (jn, j), plan, jl, angles, flags);
         }
+    }
+}
+
+/// One joint's validity, principal solutions and continuity prepass over a chunk.
+#[inline(always)]
+fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
+    let n = seg.frames.len();
+    for (t, v) in jl.valid[..n].iter_mut().enumerate() {
+        *v = failed(seg, plan, t).is_none();
+    }
+    if !plan.full {
+        return;
+    }
+    let d = lanes9(&seg.rotations[plan.distal], n);
+    let (phi, rest) = jl.first.split_at_mut(CHUNK);
+    let (theta, psi) = rest.split_at_mut(CHUNK);
+    let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
+    match plan.proximal {
+        Some(p) => {
+            let p = lanes9(&seg.rotations[p], n);
+            plan.sequence.first_solutions_relative(p, d, out, lock);
+        }
+        None => plan.sequence.first_solutions(d, out, lock),
+    }
+    prepass(
+        plan.sequence.is_proper_euler(),
+        [&phi[..n], &theta[..n], &psi[..n]],
+        &jl.lock[..n],
+        &jl.valid[..n],
+        &mut jl.plain[..n],
+        &mut jl.bits[..n],
+    );
+}
+
+/// Joint `jn` of `j`'s column of a chunk's rows: the chosen angles signed, and the flags.
+#[inline(always)]
+fn write_joint(
+    seg: &Segments,
+    (jn, j): (usize, usize),
+    plan: &JointPlan,
+    jl: &JointLanes,
+    angles: &mut [f64],
+    flags: &mut [Flags],
+) {
+    let n = seg.frames.len();
+    let [s0, s1, s2] = plan.signs;
+    let (c_phi, rest) = jl.chosen.split_at(CHUNK);
+    let (c_theta, c_psi) = rest.split_at(CHUNK);
+    for t in 0..n {
+        let at = t * j + jn;
+        let out = &mut angles[3 * at..3 * at + 3];
+        if !jl.valid[t] {
+            out.fill(f64::NAN);
+            flags[at] = failed(seg, plan, t).map_or(Flags::NONE, flag_of);
+            continue;
+        }
+        out[0] = c_phi[t] * s0;
+        out[1] = c_theta[t] * s1;
+        out[2] = c_psi[t] * s2;
+        let bits = jl.bits[t];
+        let lock = if bits & GIMBAL_LOCK != 0 {
+            Flags::GIMBAL_LOCK
+        } else {
+            Flags::NONE
+        };
+        let near = if bits & NEAR_LOCK != 0 {
+            Flags::NEAR_GIMBAL_LOCK
+        } else {
+            Flags::NONE
+        };
+        flags[at] = lock.with(near);
     }
 }
 
