@@ -236,15 +236,22 @@ pub fn unwrap(a: f64, reference: f64) -> f64 {
 fn near_lock(proper: bool, theta: f64) -> bool {
     let a = theta.abs();
     if a <= PI {
-        if proper {
-            a < NEAR_LOCK_RAD || PI - a < NEAR_LOCK_RAD
-        } else {
-            (a - FRAC_PI_2).abs() < NEAR_LOCK_RAD
-        }
+        near_lock_within_half_turn(proper, a)
     } else if proper {
         theta.sin().abs() < NEAR_LOCK_RAD.sin()
     } else {
         theta.cos().abs() < NEAR_LOCK_RAD.sin()
+    }
+}
+
+/// [`near_lock`] for `a` = |θ| ≤ π, without trigonometry or branches (so that a loop of it
+/// vectorises).
+#[inline(always)]
+fn near_lock_within_half_turn(proper: bool, a: f64) -> bool {
+    if proper {
+        (a < NEAR_LOCK_RAD) | (PI - a < NEAR_LOCK_RAD)
+    } else {
+        (a - FRAC_PI_2).abs() < NEAR_LOCK_RAD
     }
 }
 

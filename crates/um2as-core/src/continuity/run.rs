@@ -3,9 +3,9 @@
 //! one, and only the others go through [`Tracker::choose_with`]. Same result as calling it
 //! frame by frame, to the last bit.
 
-use super::{NEAR_LOCK_RAD, Tracker, near_lock};
+use super::{Tracker, near_lock_within_half_turn};
 use nalgebra::Matrix3;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 
 /// Per-frame result bits of [`Tracker::track_run`].
 pub(crate) const GIMBAL_LOCK: u8 = 1;
@@ -67,15 +67,8 @@ pub(crate) fn prepass(
     }
     // Principal middle angles are within [−π, π], where `near_lock` needs no trigonometry.
     for t in 0..n {
-        let a = theta[t].abs();
-        let near = if proper {
-            (a < NEAR_LOCK_RAD) | (PI - a < NEAR_LOCK_RAD)
-        } else {
-            (a - FRAC_PI_2).abs() < NEAR_LOCK_RAD
-        };
-        bits[t] = u8::from(near) * NEAR_LOCK;
+        bits[t] = u8::from(near_lock_within_half_turn(proper, theta[t].abs())) * NEAR_LOCK;
     }
-    debug_assert!((0..n).all(|t| (bits[t] != 0) == near_lock(proper, theta[t])));
 }
 
 impl Tracker {
