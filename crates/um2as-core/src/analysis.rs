@@ -9,9 +9,7 @@ use crate::trial::Trial;
 use std::ops::Range;
 
 mod engine;
-#[doc(hidden)]
-pub use engine::Vectors;
-use engine::{PlannedJoint, Threads};
+use engine::{JointPlan, Threads, Vectors};
 
 /// Which joints, which of their rotations, and which frames to analyse.
 #[derive(Clone, Debug, PartialEq)]
@@ -228,7 +226,7 @@ fn analyse_with(
         resolved.push(r);
         Ok(used.len() - 1)
     };
-    let mut planned = Vec::new();
+    let (mut joints, mut trackers) = (Vec::new(), Vec::new());
     let mut columns = Vec::new();
     for (id, dofs) in &selection.joints {
         let j = model
@@ -246,13 +244,14 @@ fn analyse_with(
             Some(slot(&j.proximal, id)?)
         };
         let distal = slot(&j.distal, id)?;
-        planned.push(PlannedJoint {
+        joints.push(JointPlan {
             sequence: j.sequence,
             proximal,
             distal,
-            tracker,
+            full: tracker.is_full(),
             signs: j.signs.map(|s| s.factor()),
         });
+        trackers.push(tracker);
         columns.push(AngleColumn {
             id: j.id.clone(),
             name: j.name.clone(),
@@ -266,11 +265,11 @@ fn analyse_with(
     engine::run(
         trial,
         &resolved,
-        &mut planned,
+        &joints,
+        &mut trackers,
         range,
         &mut table,
-        vectors,
-        threads,
+        (vectors, threads),
     );
     Ok(table)
 }

@@ -26,20 +26,20 @@ use std::ops::Range;
 /// core's L2 cache.
 const CHUNK: usize = 256;
 
-/// A joint, resolved against the trial.
-pub(super) struct PlannedJoint {
+/// A joint, resolved against the trial (its tracker, the one mutable part, is kept apart).
+pub(super) struct JointPlan {
     pub sequence: Sequence,
     /// Index into the resolved segments; `None` for the lab.
     pub proximal: Option<usize>,
     pub distal: usize,
-    pub tracker: Tracker,
+    /// All three rotations are computed (see [`Tracker::is_full`]).
+    pub full: bool,
     pub signs: [f64; 3],
 }
 
 /// Which machine instructions the bulk loops use.
-#[doc(hidden)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Vectors {
+pub(super) enum Vectors {
     /// The widest the CPU has (AVX2 on x86-64 when present), found at run time.
     Detect,
     /// The target's baseline (SSE2 on x86-64).
@@ -109,26 +109,16 @@ struct Chunk {
 pub(super) fn run(
     trial: &Trial,
     resolved: &[ResolvedFrame],
-    planned: &mut [PlannedJoint],
+    joints: &[JointPlan],
+    trackers: &mut [Tracker],
     range: Range<usize>,
     table: &mut AngleTable,
-    vectors: Vectors,
-    threads: Threads,
+    (vectors, threads): (Vectors, Threads),
 ) {
-    let joints: Vec<_> = planned
-        .iter()
-        .map(|p| JointPlan {
-            sequence: p.sequence,
-            proximal: p.proximal,
-            distal: p.distal,
-            full: p.tracker.is_full(),
-            signs: p.signs,
-        })
-        .collect();
     let shared = Shared {
         trial,
         resolved,
-        joints: &joints,
+        joints,
         vectors,
     };
     let in_flight = match threads {
@@ -148,16 +138,16 @@ pub(super) fn run(
             joints: (0..if threads == Threads::One {
                 1
             } else {
-                planned.len()
+                joints.len()
             })
                 .map(|_| JointLanes::new())
                 .collect(),
         })
         .collect();
-    let mut by_joint: Vec<Vec<JointLanes>> = (0..planned.len())
+    let mut by_joint: Vec<Vec<JointLanes>> = (0..joints.len())
         .map(|_| Vec::with_capacity(chunks.len()))
         .collect();
-    let j = planned.len();
+    let j = joints.len();
     table.angles.resize(3 * j * range.len(), f64::NAN);
     table.flags.resize(j * range.len(), Flags::NONE);
     if threads == Threads::One {
@@ -170,7 +160,7 @@ pub(super) fn run(
             c.work(
                 &shared,
                 Mode::Fused {
-                    planned: &mut *planned,
+                    trackers: &mut *trackers,
                     angles: &mut table.angles[3 * j * rows.start..3 * j * rows.end],
                     flags: &mut table.flags[j * rows.start..j * rows.end],
                 },
@@ -205,12 +195,12 @@ pub(super) fn run(
             let segments: Vec<&Segments> = batch.iter().map(|c| &c.segments).collect();
             let mut work: Vec<_> = by_joint
                 .iter_mut()
-                .zip(planned.iter_mut())
-                .zip(&joints)
+                .zip(trackers.iter_mut())
+                .zip(joints)
                 .collect();
-            for_each(threads, &mut work, |((lanes, pj), plan)| {
+            for_each(threads, &mut work, |((lanes, tracker), plan)| {
                 for (jl, seg) in lanes.iter_mut().zip(&segments) {
-                    track(&mut pj.tracker, plan, jl, seg);
+                    track(tracker, plan, jl, seg);
                 }
             });
         }
@@ -231,18 +221,9 @@ pub(super) fn run(
             )
             .collect();
         for_each(threads, &mut rows_of, |(c, (angles, flags))| {
-            c.write(&joints, angles, flags);
+            c.write(joints, angles, flags);
         });
     }
-}
-
-/// A joint's plan as phases 1 and 3 read it.
-struct JointPlan {
-    sequence: Sequence,
-    proximal: Option<usize>,
-    distal: usize,
-    full: bool,
-    signs: [f64; 3],
 }
 
 /// `f` on every item, on this thread or the pool's.
@@ -260,7 +241,7 @@ enum Mode<'a> {
     /// On one thread: each joint in turn, through one set of lanes, from its decomposition to
     /// its rows of the table (this chunk's rows), while its lanes are in the L1 cache.
     Fused {
-        planned: &'a mut [PlannedJoint],
+        trackers: &'a mut [Tracker],
         angles: &'a mut [f64],
         flags: &'a mut [Flags],
     },
@@ -312,15 +293,15 @@ impl Chunk {
                 }
             }
             Mode::Fused {
-                planned,
+                trackers,
                 angles,
                 flags,
             } => {
                 let j = shared.joints.len();
                 let jl = &mut self.joints[0];
-                for (jn, (plan, pj)) in shared.joints.iter().zip(planned).enumerate() {
+                for (jn, (plan, tracker)) in shared.joints.iter().zip(trackers).enumerate() {
                     joint_bulk(seg, plan, jl);
-                    track(&mut pj.tracker, plan, jl, seg);
+                    track(tracker, plan, jl, seg);
                     write_joint(seg, (jn, j), plan, jl, angles, flags);
                 }
             }
