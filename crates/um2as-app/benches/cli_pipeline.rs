@@ -17,10 +17,11 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use um2as_core::analysis::{Selection, analyse, analyse_parallel};
+use um2as_core::analysis::{AnalysisError, Selection, analyse, analyse_parallel};
+use um2as_core::angle_table::AngleTable;
 use um2as_core::dlt::{self, ControlPoint};
 use um2as_core::io::{angles_csv, c3d, csv_markers, tdc, trc};
-use um2as_core::model::builtin;
+use um2as_core::model::{BodyModel, builtin};
 use um2as_core::reconstruct::reconstruct;
 use um2as_core::trial::Trial;
 use um2as_genmark::cameras::{self, Imaging, Rig};
@@ -148,24 +149,30 @@ fn analysis(trial: &Trial, runs: usize) {
     let model = builtin::whole_body();
     let selection = Selection::all(&model);
     let joint_frames = trial.frames() as f64 * model.joints.len() as f64;
-    let d = median(runs, || {
-        analyse(trial, &model, &selection).expect("the trial fits")
-    });
-    report(
-        "analysis",
-        joint_frames / d.as_secs_f64() / 1e6,
-        "M joint-frames/s",
-        "markers -> joint angles (analyse, 1 thread)",
-    );
-    let d = median(runs, || {
-        analyse_parallel(trial, &model, &selection).expect("the trial fits")
-    });
-    report(
-        "analysis_parallel",
-        joint_frames / d.as_secs_f64() / 1e6,
-        "M joint-frames/s",
-        "markers -> joint angles (analyse_parallel, all cores)",
-    );
+    type Analyse = fn(&Trial, &BodyModel, &Selection) -> Result<AngleTable, AnalysisError>;
+    let ways: [(&str, Analyse, &str); 2] = [
+        (
+            "analysis",
+            analyse,
+            "markers -> joint angles (analyse, 1 thread)",
+        ),
+        (
+            "analysis_parallel",
+            analyse_parallel,
+            "markers -> joint angles (analyse_parallel, all cores)",
+        ),
+    ];
+    for (key, run, what) in ways {
+        let d = median(runs, || {
+            run(trial, &model, &selection).expect("the trial fits")
+        });
+        report(
+            key,
+            joint_frames / d.as_secs_f64() / 1e6,
+            "M joint-frames/s",
+            what,
+        );
+    }
     let table = analyse(trial, &model, &selection).expect("the trial fits");
     let mut out = Vec::new();
     angles_csv::write(&table, 1, &mut out).expect("writing to memory");
