@@ -6,7 +6,7 @@ use um2as_core::analysis::{Selection, analyse};
 use um2as_core::angle_table::Flags;
 use um2as_core::model::builtin;
 use um2as_core::trial::Trial;
-use um2as_genmark::demo::gait_motion;
+use um2as_genmark::demo::{gait_motion, thesis_gait_motion};
 use um2as_tests::markers;
 
 fn with_marker_gap(trial: &Trial, marker: usize, frames: std::ops::Range<usize>) -> Trial {
@@ -66,7 +66,7 @@ fn issue_7_a_missing_marker_affects_exactly_the_joints_that_use_it() {
 #[test]
 fn issue_7_collinear_markers_are_flagged_not_computed() {
     let model = builtin::thesis();
-    let clean = markers(&model, &gait_motion_thesis());
+    let clean = markers(&model, &thesis_gait_motion(0.5, 100.0));
     let mut xyz = clean.positions().to_vec();
     let (f, b, y) = (
         clean.index_of("head_front").unwrap(),
@@ -85,31 +85,4 @@ fn issue_7_collinear_markers_are_flagged_not_computed() {
     assert!(table.flags(5, c7).contains(Flags::COLLINEAR));
     assert!(table.angles(5, c7).phi.is_nan());
     assert!(table.angles(4, c7).phi.is_finite() && table.angles(6, c7).phi.is_finite());
-}
-
-/// The demo's gait pattern on the thesis's one-side model (its right-side joints).
-fn gait_motion_thesis() -> um2as_genmark::motion::Motion {
-    let full = gait_motion(0.5, 100.0);
-    let model = builtin::thesis();
-    let ids: Vec<String> = model.joints.iter().map(|j| j.id.clone()).collect();
-    let cols: Vec<usize> = ids
-        .iter()
-        .map(|id| {
-            full.column(id)
-                .or_else(|| full.column(&format!("right_{id}")))
-                .unwrap()
-        })
-        .collect();
-    let mut angles = Vec::new();
-    for fr in 0..full.frames() {
-        for c in &cols {
-            angles.extend_from_slice(&full.get(fr, *c));
-        }
-    }
-    um2as_genmark::motion::Motion {
-        joints: ids,
-        rate_hz: full.rate_hz,
-        angles,
-        root_path: None,
-    }
 }

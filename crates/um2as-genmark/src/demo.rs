@@ -67,6 +67,39 @@ pub fn gait_motion(seconds: f64, rate_hz: f64) -> Motion {
     }
 }
 
+/// The same gait pattern on the thesis's one-side model ([`builtin::thesis`]: 22 markers,
+/// 8 joints): each joint takes the whole-body column of its own id or, for the limbs, of
+/// `right_<id>`.
+///
+/// ```
+/// let m = um2as_genmark::demo::thesis_gait_motion(1.0, 100.0);
+/// assert_eq!((m.joints.len(), m.frames()), (8, 100));
+/// ```
+pub fn thesis_gait_motion(seconds: f64, rate_hz: f64) -> Motion {
+    let full = gait_motion(seconds, rate_hz);
+    let joints: Vec<String> = builtin::thesis().joints.into_iter().map(|j| j.id).collect();
+    let columns: Vec<usize> = joints
+        .iter()
+        .map(|id| {
+            full.column(id)
+                .or_else(|| full.column(&format!("right_{id}")))
+                .unwrap_or_else(|| panic!("the whole-body demo has no column for {id}"))
+        })
+        .collect();
+    let mut angles = Vec::with_capacity(full.frames() * columns.len() * 3);
+    for frame in 0..full.frames() {
+        for &c in &columns {
+            angles.extend_from_slice(&full.get(frame, c));
+        }
+    }
+    Motion {
+        joints,
+        rate_hz,
+        angles,
+        root_path: None,
+    }
+}
+
 /// The demo trial: 6 s of gait-like motion of the whole-body model at 100 Hz, markers in mm,
 /// for a subject 1.75 m tall.
 ///

@@ -78,9 +78,8 @@ struct Segments {
 /// One joint's lanes in one chunk.
 #[derive(Default)]
 struct JointLanes {
-    /// Principal solutions, then the chosen angles: 3 × CHUNK each.
-    first: Vec<f64>,
-    chosen: Vec<f64>,
+    /// φ, θ, ψ (CHUNK each): the principal solutions, then (in place) the chosen angles.
+    angles: Vec<f64>,
     lock: Vec<bool>,
     valid: Vec<bool>,
     plain: Vec<bool>,
@@ -90,8 +89,7 @@ struct JointLanes {
 impl JointLanes {
     fn new() -> Self {
         Self {
-            first: vec![0.0; 3 * CHUNK],
-            chosen: vec![0.0; 3 * CHUNK],
+            angles: vec![0.0; 3 * CHUNK],
             lock: vec![false; CHUNK],
             valid: vec![false; CHUNK],
             plain: vec![false; CHUNK],
@@ -148,27 +146,33 @@ pub(super) fn run(
         .map(|_| Vec::with_capacity(chunks.len()))
         .collect();
     let j = joints.len();
-    table.angles.resize(3 * j * range.len(), f64::NAN);
-    table.flags.resize(j * range.len(), Flags::NONE);
     if threads == Threads::One {
+        // The table grows a chunk at a time, so that each row is filled while it is in the
+        // cache rather than once in a pass over the whole table beforehand.
+        table.angles.reserve_exact(3 * j * range.len());
+        table.flags.reserve_exact(j * range.len());
         let Some(c) = chunks.first_mut() else { return };
         let mut start = range.start;
         while start < range.end {
             let end = (start + CHUNK).min(range.end);
             c.segments.frames = start..end;
-            let rows = (start - range.start)..(end - range.start);
+            let (a0, f0) = (table.angles.len(), table.flags.len());
+            table.angles.resize(a0 + 3 * j * (end - start), f64::NAN);
+            table.flags.resize(f0 + j * (end - start), Flags::NONE);
             c.work(
                 &shared,
                 Mode::Fused {
                     trackers: &mut *trackers,
-                    angles: &mut table.angles[3 * j * rows.start..3 * j * rows.end],
-                    flags: &mut table.flags[j * rows.start..j * rows.end],
+                    angles: &mut table.angles[a0..],
+                    flags: &mut table.flags[f0..],
                 },
             );
             start = end;
         }
         return;
     }
+    table.angles.resize(3 * j * range.len(), f64::NAN);
+    table.flags.resize(j * range.len(), Flags::NONE);
     let mut start = range.start;
     while start < range.end {
         let first_row = start - range.start;
@@ -328,7 +332,7 @@ fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
         return;
     }
     let d = lanes9(&seg.rotations[plan.distal], n);
-    let (phi, rest) = jl.first.split_at_mut(CHUNK);
+    let (phi, rest) = jl.angles.split_at_mut(CHUNK);
     let (theta, psi) = rest.split_at_mut(CHUNK);
     let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
     match plan.proximal {
@@ -360,7 +364,7 @@ fn write_joint(
 ) {
     let n = seg.frames.len();
     let [s0, s1, s2] = plan.signs;
-    let (c_phi, rest) = jl.chosen.split_at(CHUNK);
+    let (c_phi, rest) = jl.angles.split_at(CHUNK);
     let (c_theta, c_psi) = rest.split_at(CHUNK);
     for t in 0..n {
         let at = t * j + jn;
@@ -418,7 +422,7 @@ fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Seg
             None => d[3 * row + col][t],
         })
     };
-    let (c_phi, rest) = jl.chosen.split_at_mut(CHUNK);
+    let (c_phi, rest) = jl.angles.split_at_mut(CHUNK);
     let (c_theta, c_psi) = rest.split_at_mut(CHUNK);
     if !plan.full {
         for t in 0..n {
@@ -432,15 +436,12 @@ fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Seg
         }
         return;
     }
-    let (phi, rest) = jl.first.split_at(CHUNK);
-    let (theta, psi) = rest.split_at(CHUNK);
     tracker.track_run(
         Run {
-            first: [phi, theta, psi],
+            angles: [c_phi, c_theta, c_psi],
             lock: &jl.lock[..n],
             valid: &jl.valid[..n],
             plain: &jl.plain[..n],
-            out: [c_phi, c_theta, c_psi],
             bits: &mut jl.bits[..n],
         },
         rotation,

@@ -14,8 +14,9 @@ pub(crate) const NEAR_LOCK: u8 = 2;
 
 /// One run's inputs, outputs and workspace, each indexed by the frame in the run.
 pub(crate) struct Run<'a> {
-    /// Principal solutions φ, θ, ψ.
-    pub first: [&'a [f64]; 3],
+    /// φ, θ, ψ: the principal solutions on input, the chosen angles on output (left as they
+    /// were in gaps).
+    pub angles: [&'a mut [f64]; 3],
     /// At gimbal lock.
     pub lock: &'a [bool],
     /// The frame has a rotation (else it is a gap).
@@ -23,8 +24,6 @@ pub(crate) struct Run<'a> {
     /// From [`prepass`]: frame `t` is plainly continuous with frame `t − 1`'s principal
     /// solution.
     pub plain: &'a [bool],
-    /// The chosen angles (left untouched in gaps).
-    pub out: [&'a mut [f64]; 3],
     /// [`GIMBAL_LOCK`] and [`NEAR_LOCK`] bits: from [`prepass`] on input, final on output.
     pub bits: &'a mut [u8],
 }
@@ -76,35 +75,41 @@ impl Tracker {
     /// made only where needed (at gimbal lock). For a full tracker ([`Tracker::is_full`]).
     pub(crate) fn track_run(&mut self, run: Run<'_>, rotation: impl Fn(usize) -> Matrix3<f64>) {
         let n = run.lock.len();
-        let [phi, theta, psi] = run.first;
-        let (phi, theta, psi) = (&phi[..n], &theta[..n], &psi[..n]);
+        let [phi, theta, psi] = run.angles;
+        let (phi, theta, psi) = (&mut phi[..n], &mut theta[..n], &mut psi[..n]);
         let (lock, valid, plain) = (&run.lock[..n], &run.valid[..n], &run.plain[..n]);
-        let [o_phi, o_theta, o_psi] = run.out;
-        let (o_phi, o_theta, o_psi) = (&mut o_phi[..n], &mut o_theta[..n], &mut o_psi[..n]);
         let bits = &mut run.bits[..n];
         // Whether the tracker's last frame is frame t − 1's principal solution, unshifted.
         let mut on_first = false;
-        for t in 0..n {
+        let mut t = 0;
+        while t < n {
             if !valid[t] {
                 self.gap();
                 on_first = false;
+                t += 1;
+                continue;
+            }
+            if plain[t] && on_first {
+                // A run of plain frames keeps its principal solutions, frame after frame, and
+                // stays on them; only its last two frames matter to the tracker. (`plain`
+                // implies `valid`, so the run has no gap.)
+                let end = t + plain[t..].iter().take_while(|&&p| p).count();
+                let at = |u: usize| [phi[u], theta[u], psi[u]];
+                if end - t >= 2 {
+                    self.push(at(end - 2));
+                }
+                self.push(at(end - 1));
+                t = end;
                 continue;
             }
             let first = [phi[t], theta[t], psi[t]];
-            let chosen = if plain[t] && on_first {
-                self.push(first);
-                first
-            } else {
-                let tr = self.choose_with(first, lock[t], || rotation(t));
-                let a = tr.angles.to_array();
-                on_first = a == first;
-                bits[t] = if tr.gimbal_lock { GIMBAL_LOCK } else { 0 }
-                    | if tr.near_lock { NEAR_LOCK } else { 0 };
-                a
-            };
-            o_phi[t] = chosen[0];
-            o_theta[t] = chosen[1];
-            o_psi[t] = chosen[2];
+            let tr = self.choose_with(first, lock[t], || rotation(t));
+            let a = tr.angles.to_array();
+            on_first = a == first;
+            bits[t] = if tr.gimbal_lock { GIMBAL_LOCK } else { 0 }
+                | if tr.near_lock { NEAR_LOCK } else { 0 };
+            [phi[t], theta[t], psi[t]] = a;
+            t += 1;
         }
     }
 }

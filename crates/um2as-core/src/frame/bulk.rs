@@ -51,10 +51,14 @@ pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -
 /// with the space [`ResolvedFrame::build_rotations`] works in; allocated once and reused.
 #[derive(Clone, Debug)]
 pub struct MarkerLanes {
-    /// `[marker][xyz][lane]`, `3 × markers × capacity` values.
+    /// `[marker][xyz][lane]`, `3 × markers × stride` values.
     data: Vec<f64>,
     markers: usize,
     capacity: usize,
+    /// Distance between lanes in `data`: the capacity and one cache line more, so that the
+    /// same frame's lanes do not all fall into the same few cache sets (a power-of-two stride
+    /// makes them evict each other while [`Self::load`] fills them).
+    stride: usize,
     /// First frame and number of frames loaded.
     frames: Range<usize>,
     /// Primary and secondary vectors `[component][lane]`, then a mean's workspace.
@@ -66,9 +70,10 @@ impl MarkerLanes {
     /// Space for up to `capacity` frames of `markers` markers.
     pub fn new(markers: usize, capacity: usize) -> Self {
         Self {
-            data: vec![0.0; 3 * markers * capacity],
+            data: vec![0.0; 3 * markers * (capacity + 8)],
             markers,
             capacity,
+            stride: capacity + 8,
             frames: 0..0,
             vectors: std::array::from_fn(|_| vec![0.0; capacity]),
             status: vec![0; capacity],
@@ -89,7 +94,15 @@ impl MarkerLanes {
         let (m, n) = (self.markers, frames.len());
         assert!(n <= self.capacity);
         let rows = &positions[frames.start * 3 * m..frames.end * 3 * m];
-        for (k, lane) in self.data.chunks_exact_mut(self.capacity).enumerate() {
+        // One read of every cache line of the rows first, in memory order: the hardware
+        // prefetcher streams that in at full bandwidth. Without it, the transposition's
+        // strided reads below miss the cache once per row and line, about 40 % slower.
+        let touched = rows
+            .iter()
+            .step_by(8)
+            .fold(0_u64, |acc, x| acc ^ x.to_bits());
+        std::hint::black_box(touched);
+        for (k, lane) in self.data.chunks_exact_mut(self.stride).enumerate() {
             for (d, row) in lane[..n].iter_mut().zip(rows.chunks_exact(3 * m)) {
                 *d = row[k];
             }
@@ -99,13 +112,13 @@ impl MarkerLanes {
 
     /// One coordinate of one marker over the loaded frames.
     fn lane(&self, marker: usize, c: usize) -> &[f64] {
-        &self.data[(3 * marker + c) * self.capacity..][..self.frames.len()]
+        &self.data[(3 * marker + c) * self.stride..][..self.frames.len()]
     }
 
     /// One frame as `[marker][xyz]`, for the one-frame path.
     fn frame_into(&self, t: usize, out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..3 * self.markers).map(|k| self.data[k * self.capacity + t]));
+        out.extend((0..3 * self.markers).map(|k| self.data[k * self.stride + t]));
     }
 }
 
@@ -127,8 +140,17 @@ fn mean_into(out: &mut [f64], lanes: &MarkerLanes, markers: &[usize], c: usize) 
     }
     if !rest.is_empty() {
         let l = markers.len() as f64;
-        for o in out.iter_mut() {
-            *o /= l;
+        if markers.len().is_power_of_two() {
+            // Scaling by a power of two is exact, so multiplying by its reciprocal gives the
+            // quotient's bits, without a division per lane.
+            let r = 1.0 / l;
+            for o in out.iter_mut() {
+                *o *= r;
+            }
+        } else {
+            for o in out.iter_mut() {
+                *o /= l;
+            }
         }
     }
 }
