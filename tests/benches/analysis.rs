@@ -6,6 +6,7 @@
 //! cargo bench -p um2as-tests --bench analysis             # 100 000 frames
 //! UM2AS_BENCH_SECONDS=10000 cargo bench -p um2as-tests --bench analysis   # 1 M frames
 //! UM2AS_BENCH_MODEL=thesis cargo bench -p um2as-tests --bench analysis    # one model
+//! UM2AS_BENCH_RUNS=50 UM2AS_BENCH_ONE_THREAD=1 …        # for a profiler: many runs, 1 thread
 //! ```
 
 use std::time::Instant;
@@ -20,6 +21,11 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1000.0);
     let only = std::env::var("UM2AS_BENCH_MODEL").ok();
+    let runs: usize = std::env::var("UM2AS_BENCH_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let one_thread = std::env::var_os("UM2AS_BENCH_ONE_THREAD").is_some();
     for name in ["thesis", "whole-body"] {
         if only.as_deref().is_some_and(|o| o != name) {
             continue;
@@ -33,12 +39,13 @@ fn main() {
         let trial = um2as_tests::markers(&model, &motion);
         let sel = Selection::all(&model);
         let jf = (trial.frames() * model.joints.len()) as f64;
-        for (what, run) in [
+        let entries = [
             ("analyse, 1 thread", analyse as fn(&_, &_, &_) -> _),
             ("analyse_parallel, all cores", analyse_parallel),
-        ] {
+        ];
+        for (what, run) in &entries[..if one_thread { 1 } else { 2 }] {
             let mut times = Vec::new();
-            for _ in 0..5 {
+            for _ in 0..runs.max(1) {
                 let t = Instant::now();
                 let table = run(&trial, &model, &sel).unwrap();
                 times.push(t.elapsed().as_secs_f64());
@@ -49,8 +56,8 @@ fn main() {
                 "{name} {what}: {} frames × {} joints, median {:.3} s, {:.2} M joint-frames/s",
                 trial.frames(),
                 model.joints.len(),
-                times[2],
-                jf / times[2] / 1e6
+                times[times.len() / 2],
+                jf / times[times.len() / 2] / 1e6
             );
         }
     }

@@ -69,13 +69,17 @@ fn options() -> Options {
     o
 }
 
-/// The median time of `runs` calls.
+/// The median time of `runs` calls. Each result is dropped after its time is taken (as
+/// criterion's `iter_with_large_drop` does): freeing a big result is the caller's cost, not
+/// the call's.
 fn median<T>(runs: usize, mut f: impl FnMut() -> T) -> Duration {
     let mut times: Vec<Duration> = (0..runs)
         .map(|_| {
             let t = Instant::now();
-            black_box(f());
-            t.elapsed()
+            let result = black_box(f());
+            let took = t.elapsed();
+            drop(result);
+            took
         })
         .collect();
     times.sort();

@@ -277,43 +277,55 @@ fn lanes_of<const A: usize, const B: usize>(
     let mut out: [&mut [f64]; 9] = std::array::from_fn(|_| rows.next().unwrap_or_default());
     assert!(out[8].len() == n);
     // Blocks of lanes copied through local arrays: with nothing that may alias, the block loop
-    // vectorises wherever this is inlined (also into the AVX2 build of the analysis).
-    const BLOCK: usize = 8;
-    let mut t0 = 0;
-    while t0 < n {
-        let w = BLOCK.min(n - t0);
-        let mut inp = [[0.0; BLOCK]; 6];
-        for (k, src) in [p0, p1, p2, q0, q1, q2].into_iter().enumerate() {
-            if w == BLOCK {
-                inp[k].copy_from_slice(&src[t0..t0 + BLOCK]); // a fixed size: no memcpy call
-            } else {
-                inp[k][..w].copy_from_slice(&src[t0..t0 + w]);
-            }
+    // vectorises wherever this is inlined (also into the AVX2 build of the analysis). Full
+    // blocks and the tail are separate loops, so that the full blocks copy a fixed size (in
+    // registers; one loop for both would copy a variable length, by a `memcpy` call).
+    let src = [p0, p1, p2, q0, q1, q2];
+    let (mut inp, mut m, mut st) = ([[0.0; BLOCK]; 6], [[0.0; BLOCK]; 9], [0; BLOCK]);
+    let full = n - n % BLOCK;
+    for t0 in (0..full).step_by(BLOCK) {
+        for (i, s) in inp.iter_mut().zip(src) {
+            i.copy_from_slice(&s[t0..t0 + BLOCK]);
         }
-        let mut m = [[0.0; BLOCK]; 9];
-        let mut st = [0; BLOCK];
-        for l in 0..BLOCK {
-            let (r, s) = kernel::<A, B>(
-                [inp[0][l], inp[1][l], inp[2][l]],
-                [inp[3][l], inp[4][l], inp[5][l]],
-            );
-            for e in 0..9 {
-                m[e][l] = r[e];
-            }
-            st[l] = s;
+        block::<A, B>(&inp, &mut m, &mut st);
+        for (o, m) in out.iter_mut().zip(&m) {
+            o[t0..t0 + BLOCK].copy_from_slice(m);
         }
-        if w == BLOCK {
-            for (o, m) in out.iter_mut().zip(&m) {
-                o[t0..t0 + BLOCK].copy_from_slice(m);
-            }
-            status[t0..t0 + BLOCK].copy_from_slice(&st);
-        } else {
-            for (o, m) in out.iter_mut().zip(&m) {
-                o[t0..t0 + w].copy_from_slice(&m[..w]);
-            }
-            status[t0..t0 + w].copy_from_slice(&st[..w]);
+        status[t0..t0 + BLOCK].copy_from_slice(&st);
+    }
+    if full < n {
+        let w = n - full;
+        for (i, s) in inp.iter_mut().zip(src) {
+            i[..w].copy_from_slice(&s[full..]);
         }
-        t0 += w;
+        block::<A, B>(&inp, &mut m, &mut st);
+        for (o, m) in out.iter_mut().zip(&m) {
+            o[full..].copy_from_slice(&m[..w]);
+        }
+        status[full..].copy_from_slice(&st[..w]);
+    }
+}
+
+/// Lanes in a block of [`lanes_of`].
+const BLOCK: usize = 8;
+
+/// The kernel on one block of lanes of [`lanes_of`]: `inp` is p then q `[component][lane]`,
+/// `m` the rotations `[element][lane]`, `st` the statuses.
+#[inline(always)]
+fn block<const A: usize, const B: usize>(
+    inp: &[[f64; BLOCK]; 6],
+    m: &mut [[f64; BLOCK]; 9],
+    st: &mut [u8; BLOCK],
+) {
+    for l in 0..BLOCK {
+        let (r, s) = kernel::<A, B>(
+            [inp[0][l], inp[1][l], inp[2][l]],
+            [inp[3][l], inp[4][l], inp[5][l]],
+        );
+        for e in 0..9 {
+            m[e][l] = r[e];
+        }
+        st[l] = s;
     }
 }
 
