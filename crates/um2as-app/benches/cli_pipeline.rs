@@ -1,4 +1,5 @@
-//! The command line's pipeline, step by step, on a generated 1 M-frame whole-body trial:
+//! The command line's pipeline, step by step, on a generated 1 M-frame whole-body trial (and,
+//! for the analysis, a thesis-model trial of as many frames: the issue's 22 markers, 8 joints):
 //! markers → joint angles in memory, trial parsing (TDC, CSV, TRC, C3D), angle CSV writing,
 //! 2-camera triangulation, 8-camera calibration. Plain `Instant` loops, median of a few runs.
 //!
@@ -149,34 +150,22 @@ fn main() {
     }
 }
 
+/// The thesis model's trial (22 markers, 8 joints: the configuration of issue #6's target).
+fn thesis_trial(frames: usize) -> Trial {
+    let model = builtin::thesis();
+    let sk = skeleton::thesis(&skeleton::Anthropometry::from_height(1.75));
+    let motion = demo::thesis_gait_motion(frames as f64 / 100.0, 100.0);
+    kinematics::generate(&model, &sk, &motion).expect("the demo fits its model")
+}
+
 fn analysis(trial: &Trial, runs: usize) {
+    let thesis = builtin::thesis();
+    let thesis_trial = thesis_trial(trial.frames());
+    analysis_speed(&thesis_trial, &thesis, runs, ("", "thesis model"));
+    drop(thesis_trial);
     let model = builtin::whole_body();
+    analysis_speed(trial, &model, runs, ("_whole_body", "whole-body model"));
     let selection = Selection::all(&model);
-    let joint_frames = trial.frames() as f64 * model.joints.len() as f64;
-    type Analyse = fn(&Trial, &BodyModel, &Selection) -> Result<AngleTable, AnalysisError>;
-    let ways: [(&str, Analyse, &str); 2] = [
-        (
-            "analysis",
-            analyse,
-            "markers -> joint angles (analyse, 1 thread)",
-        ),
-        (
-            "analysis_parallel",
-            analyse_parallel,
-            "markers -> joint angles (analyse_parallel, all cores)",
-        ),
-    ];
-    for (key, run, what) in ways {
-        let d = median(runs, || {
-            run(trial, &model, &selection).expect("the trial fits")
-        });
-        report(
-            key,
-            joint_frames / d.as_secs_f64() / 1e6,
-            "M joint-frames/s",
-            what,
-        );
-    }
     let table = analyse(trial, &model, &selection).expect("the trial fits");
     let mut out = Vec::new();
     angles_csv::write(&table, 1, &mut out).expect("writing to memory");
@@ -261,6 +250,33 @@ fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
         "MB/s",
         "C3D read (c3d::parse)",
     );
+}
+
+/// Markers → joint angles of every joint of `model`, on one thread and on all cores; keys
+/// `analysis{suffix}` and `analysis_parallel{suffix}`.
+fn analysis_speed(trial: &Trial, model: &BodyModel, runs: usize, (suffix, name): (&str, &str)) {
+    let selection = Selection::all(model);
+    let joint_frames = trial.frames() as f64 * model.joints.len() as f64;
+    type Analyse = fn(&Trial, &BodyModel, &Selection) -> Result<AngleTable, AnalysisError>;
+    let ways: [(&str, Analyse, &str); 2] = [
+        ("analysis", analyse, "analyse, 1 thread"),
+        (
+            "analysis_parallel",
+            analyse_parallel,
+            "analyse_parallel, all cores",
+        ),
+    ];
+    for (key, run, what) in ways {
+        let d = median(runs, || {
+            run(trial, model, &selection).expect("the trial fits")
+        });
+        report(
+            &format!("{key}{suffix}"),
+            joint_frames / d.as_secs_f64() / 1e6,
+            "M joint-frames/s",
+            &format!("markers -> joint angles, {name} ({what})"),
+        );
+    }
 }
 
 fn triangulation(trial: &Trial, runs: usize, marker_frames: f64) {
