@@ -1,23 +1,26 @@
-//! An `atan2` that the compiler can vectorise: Cephes' rational approximation of `atan` on
-//! [0, tan(π/8)] (Moshier 1989: degree 4/5, relative error ≈ 1e-17 there) after branch-free
-//! range reduction, so that a loop over a slice of angles compiles to SIMD code with no calls
-//! into libm. Accurate to a few units in the last place (≤ 1e-15 rad; tested against `f64::atan2`).
+//! An `atan2` that the compiler can vectorise: branch-free range reduction to
+//! |x| ≤ tan(π/8) (one division), then a polynomial for `atan` there, so that a loop over a
+//! slice of angles compiles to SIMD code with no calls into libm. Accurate to a few units in
+//! the last place (≤ 5e-16 rad; tested against `f64::atan2`).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-const P: [f64; 5] = [
-    -8.750_608_600_031_904e-1,
-    -1.615_753_718_733_365e1,
-    -7.500_855_792_314_705e1,
-    -1.228_866_684_490_136e2,
-    -6.485_021_904_942_025e1,
-];
-const Q: [f64; 5] = [
-    2.485_846_490_142_306e1,
-    1.650_270_098_316_988_5e2,
-    4.328_810_604_912_903e2,
-    4.853_903_996_359_137e2,
-    1.945_506_571_482_614e2,
+/// atan(x) = x + x·z·g(z) with z = x² and g this polynomial in z (highest degree first),
+/// fitted by Chebyshev interpolation on [0, tan²(π/8)]: relative error of `atan` about 1e-16
+/// when evaluated in doubles. `scripts/fit_atan.py` (mpmath) computes and checks them. A
+/// polynomial, not Cephes' rational function, so that `atan2` divides once, not twice.
+const ATAN: [f64; 11] = [
+    -0.019_176_887_119_062_26,
+    0.039_231_658_295_587_19,
+    -0.050_854_497_379_402_6,
+    0.058_581_489_128_022_1,
+    -0.066_645_114_473_819_48,
+    0.076_921_831_908_260_87,
+    -0.090_909_045_781_239_03,
+    0.111_111_110_152_563_61,
+    -0.142_857_142_846_665_42,
+    0.199_999_999_999_955_2,
+    -0.333_333_333_333_333_3,
 ];
 const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
 
@@ -31,16 +34,18 @@ pub(crate) fn select(m: bool, a: f64, b: f64) -> f64 {
 
 /// `atan(lo / hi)` for `0 ≤ lo ≤ hi`, `hi > 0`: above tan(π/8) by way of
 /// atan(t) = π/4 + atan((t − 1)/(t + 1)), with (t − 1)/(t + 1) = (lo − hi)/(lo + hi), so that
-/// one division reduces the argument and one evaluates the rational function.
+/// one division reduces the argument.
 #[inline(always)]
 fn atan_ratio(lo: f64, hi: f64) -> f64 {
     let big = lo > TAN_PI_8 * hi;
     let x = select(big, lo - hi, lo) / select(big, lo + hi, hi);
     let base = select(big, FRAC_PI_4, 0.0);
     let z = x * x;
-    let num = ((((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4]) * z;
-    let den = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-    base + (x + x * num / den)
+    let mut g = ATAN[0];
+    for c in &ATAN[1..] {
+        g = g * z + c;
+    }
+    base + (x + x * (z * g))
 }
 
 /// The angle of the point (x, y), in [−π, π], like `f64::atan2`; `(±0, ±0)` gives ±0 and NaN
@@ -100,7 +105,7 @@ mod tests {
         ] {
             worst = worst.max((atan2(y, x) - f64::atan2(y, x)).abs());
         }
-        assert!(worst < 1e-15, "worst {worst:e}");
+        assert!(worst < 5e-16, "worst {worst:e}");
         assert_eq!(atan2(0.0, 0.0), 0.0);
         assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
     }
