@@ -24,10 +24,12 @@ pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -
     let e1 = [p[0] * i1, p[1] * i1, p[2] * i1];
     let d = e1[0] * q[0] + e1[1] * q[1] + e1[2] * q[2];
     let r = [q[0] - e1[0] * d, q[1] - e1[1] * d, q[2] - e1[2] * d];
-    let qn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-    let n2 = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
-    // Written so that NaN fails: NaN counts as collinear.
-    let ok2 = n2 > COLLINEAR_SIN * qn && n2 > 0.0 && n2 < f64::INFINITY;
+    let qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+    let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    let n2 = rr.sqrt();
+    // |r| > sin·|q|, compared squared (one square root fewer). Written so that NaN fails:
+    // NaN counts as collinear.
+    let ok2 = rr > COLLINEAR_SIN * COLLINEAR_SIN * qq && n2 > 0.0 && n2 < f64::INFINITY;
     let i2 = 1.0 / n2;
     let e2 = [r[0] * i2, r[1] * i2, r[2] * i2];
     let (u, v) = if B == (A + 1) % 3 { (e1, e2) } else { (e2, e1) };
