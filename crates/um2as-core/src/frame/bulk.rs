@@ -157,6 +157,57 @@ fn mean_into(out: &mut [f64], lanes: &MarkerLanes, markers: &[usize], c: usize) 
     }
 }
 
+/// `out[t]` = the mean of coordinate `c` of `to` minus that of `from`, with
+/// [`mean_into`]'s operations in its order: in one pass where each has one or two markers (the
+/// thesis's units), else mean by mean through `tmp`.
+#[inline(always)]
+fn difference_into(
+    out: &mut [f64],
+    tmp: &mut [f64],
+    lanes: &MarkerLanes,
+    (to, from): (&[usize], &[usize]),
+    c: usize,
+) {
+    let l = |i: usize| lanes.lane(i, c);
+    match (to, from) {
+        (&[a], &[b]) => difference::<1, 1>(out, [l(a)], [l(b)]),
+        (&[a], &[b, d]) => difference::<1, 2>(out, [l(a)], [l(b), l(d)]),
+        (&[a, e], &[b]) => difference::<2, 1>(out, [l(a), l(e)], [l(b)]),
+        (&[a, e], &[b, d]) => difference::<2, 2>(out, [l(a), l(e)], [l(b), l(d)]),
+        _ => {
+            mean_into(out, lanes, to, c);
+            mean_into(tmp, lanes, from, c);
+            for (o, f) in out.iter_mut().zip(&*tmp) {
+                *o -= f;
+            }
+        }
+    }
+}
+
+/// [`difference_into`] for `T` and `F` markers, one pass.
+#[inline(always)]
+fn difference<const T: usize, const F: usize>(out: &mut [f64], to: [&[f64]; T], from: [&[f64]; F]) {
+    let n = out.len();
+    let (to, from) = (to.map(|l| &l[..n]), from.map(|l| &l[..n]));
+    for (t, o) in out.iter_mut().enumerate() {
+        *o = mean_at(to, t) - mean_at(from, t);
+    }
+}
+
+/// One lane of [`mean_into`]: summed from zero in order, then scaled as it scales.
+#[inline(always)]
+fn mean_at<const N: usize>(lanes: [&[f64]; N], t: usize) -> f64 {
+    let mut s = 0.0 + lanes[0][t];
+    for l in &lanes[1..] {
+        s += l[t];
+    }
+    match N {
+        1 => s,
+        2 | 4 => s * (1.0 / N as f64),
+        _ => s / N as f64,
+    }
+}
+
 impl ResolvedFrame {
     /// Builds the rotations of the frames loaded in `lanes` into `rotations`: element
     /// (row, col) of loaded frame `t` at `rotations[(3 * row + col) * stride + t]`, where
@@ -219,11 +270,7 @@ impl ResolvedFrame {
                 (&mut p[..n], &primary.2, &primary.1),
                 (&mut q[..n], &secondary.2, &secondary.1),
             ] {
-                mean_into(out, lanes, to, c);
-                mean_into(&mut tmp[..n], lanes, from, c);
-                for (o, f) in out.iter_mut().zip(&tmp[..n]) {
-                    *o -= f;
-                }
+                difference_into(out, &mut tmp[..n], lanes, (to, from), c);
             }
         }
         let p = [&px[..n], &py[..n], &pz[..n]];
