@@ -261,7 +261,7 @@ fn analyse_with(
             motions: j.motions.clone(),
         });
     }
-    let mut table = AngleTable::with_capacity(columns, range.start, trial.rate_hz(), range.len());
+    let mut table = AngleTable::zeroed(columns, range.start, trial.rate_hz(), range.len());
     engine::run(
         trial,
         &resolved,

@@ -86,8 +86,11 @@ pub struct AngleTable {
 }
 
 impl AngleTable {
-    /// An empty table for `columns` (filled by the analysis).
-    pub(crate) fn with_capacity(
+    /// A table of `frames` rows for `columns`, every angle 0 and every flag clear, for the
+    /// analysis to overwrite. The angles are zeroed memory from the allocator, which the
+    /// system maps in only when a row is first written: there is no pass over the whole
+    /// table beforehand, and with many threads each touches first the rows it writes.
+    pub(crate) fn zeroed(
         columns: Vec<AngleColumn>,
         start_frame: usize,
         rate_hz: f64,
@@ -98,8 +101,8 @@ impl AngleTable {
             columns,
             start_frame,
             rate_hz,
-            angles: Vec::with_capacity(frames * j * 3),
-            flags: Vec::with_capacity(frames * j),
+            angles: vec![0.0; frames * j * 3],
+            flags: vec![Flags::NONE; frames * j],
         }
     }
 

@@ -103,7 +103,8 @@ struct Chunk {
     joints: Vec<JointLanes>,
 }
 
-/// Runs the analysis of `range` into `table` (empty, with its columns).
+/// Runs the analysis of `range` into `table` (with its columns and `range.len()` rows, whose
+/// every cell this writes).
 pub(super) fn run(
     trial: &Trial,
     resolved: &[ResolvedFrame],
@@ -146,33 +147,27 @@ pub(super) fn run(
         .map(|_| Vec::with_capacity(chunks.len()))
         .collect();
     let j = joints.len();
+    // Every cell of the rows is written below (NaN where a joint has no rotation).
+    assert!(table.angles.len() == 3 * j * range.len() && table.flags.len() == j * range.len());
     if threads == Threads::One {
-        // The table grows a chunk at a time, so that each row is filled while it is in the
-        // cache rather than once in a pass over the whole table beforehand.
-        table.angles.reserve_exact(3 * j * range.len());
-        table.flags.reserve_exact(j * range.len());
         let Some(c) = chunks.first_mut() else { return };
         let mut start = range.start;
         while start < range.end {
             let end = (start + CHUNK).min(range.end);
             c.segments.frames = start..end;
-            let (a0, f0) = (table.angles.len(), table.flags.len());
-            table.angles.resize(a0 + 3 * j * (end - start), f64::NAN);
-            table.flags.resize(f0 + j * (end - start), Flags::NONE);
+            let rows = (start - range.start)..(end - range.start);
             c.work(
                 &shared,
                 Mode::Fused {
                     trackers: &mut *trackers,
-                    angles: &mut table.angles[a0..],
-                    flags: &mut table.flags[f0..],
+                    angles: &mut table.angles[3 * j * rows.start..3 * j * rows.end],
+                    flags: &mut table.flags[j * rows.start..j * rows.end],
                 },
             );
             start = end;
         }
         return;
     }
-    table.angles.resize(3 * j * range.len(), f64::NAN);
-    table.flags.resize(j * range.len(), Flags::NONE);
     let mut start = range.start;
     while start < range.end {
         let first_row = start - range.start;
