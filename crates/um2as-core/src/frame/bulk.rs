@@ -296,13 +296,17 @@ impl ResolvedFrame {
                 *s |= if finite { 0 } else { COINCIDENT };
             }
         }
-        for t in 0..n {
-            errors[t] = if s[t] == 0 {
-                None
-            } else {
-                lanes.frame_into(t, frame);
-                write_pose(self.build(frame), rotations, stride, t)
-            };
+        if s.iter().all(|&s| s == 0) {
+            errors[..n].fill(None); // the usual chunk: no branch per frame
+        } else {
+            for t in 0..n {
+                errors[t] = if s[t] == 0 {
+                    None
+                } else {
+                    lanes.frame_into(t, frame);
+                    write_pose(self.build(frame), rotations, stride, t)
+                };
+            }
         }
         lanes.vectors = vectors;
         lanes.status = status;
