@@ -53,14 +53,10 @@ pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -
 /// with the space [`ResolvedFrame::build_rotations`] works in; allocated once and reused.
 #[derive(Clone, Debug)]
 pub struct MarkerLanes {
-    /// `[marker][xyz][lane]`, `3 × markers × stride` values.
+    /// `[marker][xyz][lane]`, `3 × markers × capacity` values.
     data: Vec<f64>,
     markers: usize,
     capacity: usize,
-    /// Distance between lanes in `data`: the capacity and one cache line more, so that the
-    /// same frame's lanes do not all fall into the same few cache sets (a power-of-two stride
-    /// makes them evict each other while [`Self::load`] fills them).
-    stride: usize,
     /// First frame and number of frames loaded.
     frames: Range<usize>,
     /// Primary and secondary vectors `[component][lane]`, then a mean's workspace.
@@ -72,10 +68,9 @@ impl MarkerLanes {
     /// Space for up to `capacity` frames of `markers` markers.
     pub fn new(markers: usize, capacity: usize) -> Self {
         Self {
-            data: vec![0.0; 3 * markers * (capacity + 8)],
+            data: vec![0.0; 3 * markers * capacity],
             markers,
             capacity,
-            stride: capacity + 8,
             frames: 0..0,
             vectors: std::array::from_fn(|_| vec![0.0; capacity]),
             status: vec![0; capacity],
@@ -104,7 +99,7 @@ impl MarkerLanes {
             .step_by(8)
             .fold(0_u64, |acc, x| acc ^ x.to_bits());
         std::hint::black_box(touched);
-        for (k, lane) in self.data.chunks_exact_mut(self.stride).enumerate() {
+        for (k, lane) in self.data.chunks_exact_mut(self.capacity).enumerate() {
             for (d, row) in lane[..n].iter_mut().zip(rows.chunks_exact(3 * m)) {
                 *d = row[k];
             }
@@ -114,13 +109,13 @@ impl MarkerLanes {
 
     /// One coordinate of one marker over the loaded frames.
     fn lane(&self, marker: usize, c: usize) -> &[f64] {
-        &self.data[(3 * marker + c) * self.stride..][..self.frames.len()]
+        &self.data[(3 * marker + c) * self.capacity..][..self.frames.len()]
     }
 
     /// One frame as `[marker][xyz]`, for the one-frame path.
     fn frame_into(&self, t: usize, out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..3 * self.markers).map(|k| self.data[k * self.stride + t]));
+        out.extend((0..3 * self.markers).map(|k| self.data[k * self.capacity + t]));
     }
 }
 
