@@ -136,19 +136,23 @@ fn mean_into(out: &mut [f64], lanes: &MarkerLanes, markers: &[usize], c: usize) 
         }
     }
     if !rest.is_empty() {
-        let l = markers.len() as f64;
-        if markers.len().is_power_of_two() {
-            // Scaling by a power of two is exact, so multiplying by its reciprocal gives the
-            // quotient's bits, without a division per lane.
-            let r = 1.0 / l;
-            for o in out.iter_mut() {
-                *o *= r;
-            }
-        } else {
-            for o in out.iter_mut() {
-                *o /= l;
-            }
+        for o in out.iter_mut() {
+            *o = mean_of_sum(*o, markers.len());
         }
+    }
+}
+
+/// A sum of `count` coordinates divided by `count`, as the one-frame path divides it: not at
+/// all for one (a division by 1 is exact), by the reciprocal for a power of two (exact too, so
+/// the same bits without a division per lane), else by `count`.
+#[inline(always)]
+fn mean_of_sum(sum: f64, count: usize) -> f64 {
+    if count == 1 {
+        sum
+    } else if count.is_power_of_two() {
+        sum * (1.0 / count as f64)
+    } else {
+        sum / count as f64
     }
 }
 
@@ -189,18 +193,14 @@ fn difference<const T: usize, const F: usize>(out: &mut [f64], to: [&[f64]; T], 
     }
 }
 
-/// One lane of [`mean_into`]: summed from zero in order, then scaled as it scales.
+/// One lane of [`mean_into`]: summed from zero in order, then [`mean_of_sum`].
 #[inline(always)]
 fn mean_at<const N: usize>(lanes: [&[f64]; N], t: usize) -> f64 {
     let mut s = 0.0 + lanes[0][t];
     for l in &lanes[1..] {
         s += l[t];
     }
-    match N {
-        1 => s,
-        2 | 4 => s * (1.0 / N as f64),
-        _ => s / N as f64,
-    }
+    mean_of_sum(s, N)
 }
 
 impl ResolvedFrame {
