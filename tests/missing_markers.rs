@@ -6,7 +6,7 @@ use um2as_core::analysis::{Selection, analyse};
 use um2as_core::angle_table::Flags;
 use um2as_core::model::builtin;
 use um2as_core::trial::Trial;
-use um2as_genmark::demo::{gait_motion, thesis_gait_motion};
+use um2as_genmark::demo::{gait_motion, gait_motion_for};
 use um2as_tests::markers;
 
 fn with_marker_gap(trial: &Trial, marker: usize, frames: std::ops::Range<usize>) -> Trial {
@@ -66,7 +66,7 @@ fn issue_7_a_missing_marker_affects_exactly_the_joints_that_use_it() {
 #[test]
 fn issue_7_collinear_markers_are_flagged_not_computed() {
     let model = builtin::thesis();
-    let clean = markers(&model, &thesis_gait_motion(0.5, 100.0));
+    let clean = markers(&model, &gait_motion_for(&model, 0.5, 100.0).unwrap());
     let mut xyz = clean.positions().to_vec();
     let (f, b, y) = (
         clean.index_of("head_front").unwrap(),

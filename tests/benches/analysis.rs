@@ -12,7 +12,7 @@
 use std::time::Instant;
 use um2as_core::analysis::{Selection, analyse, analyse_parallel};
 use um2as_core::model::builtin;
-use um2as_genmark::demo::{gait_motion, thesis_gait_motion};
+use um2as_genmark::demo::gait_motion_for;
 
 #[allow(clippy::print_stdout)] // a benchmark reports on stdout
 fn main() {
@@ -31,11 +31,7 @@ fn main() {
             continue;
         }
         let model = builtin::by_name(name).expect("a built-in model");
-        let motion = if name == "thesis" {
-            thesis_gait_motion(seconds, 100.0)
-        } else {
-            gait_motion(seconds, 100.0)
-        };
+        let motion = gait_motion_for(&model, seconds, 100.0).expect("a model of the demo's joints");
         let trial = um2as_tests::markers(&model, &motion);
         let sel = Selection::all(&model);
         let jf = (trial.frames() * model.joints.len()) as f64;

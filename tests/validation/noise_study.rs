@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use um2as_core::angle_table::Flags;
 use um2as_core::model::{BodyModel, builtin};
 use um2as_core::trial::Trial;
-use um2as_genmark::demo::{CYCLE_S, gait_motion};
+use um2as_genmark::demo::{CYCLE_S, gait_motion_for};
 use um2as_genmark::motion::Motion;
 use um2as_genmark::realism::{Realism, apply};
 use um2as_tests::{angles, film, markers, nearest_equivalent, rms_error_deg};
@@ -80,32 +80,6 @@ pub struct Study {
     pub rms_3d_mm: Vec<f64>,
     /// Joint-frames left out near gimbal lock, and joint-frames in all.
     pub left_out: (usize, usize),
-}
-
-/// The demo's gait pattern on the thesis's one-side model: its right-side joints, one cycle.
-pub fn gait_motion_thesis(model: &BodyModel) -> Motion {
-    let full = gait_motion(CYCLE_S, RATE_HZ);
-    let ids: Vec<String> = model.joints.iter().map(|j| j.id.clone()).collect();
-    let cols: Vec<usize> = ids
-        .iter()
-        .map(|id| {
-            full.column(id)
-                .or_else(|| full.column(&format!("right_{id}")))
-                .expect("gait joint")
-        })
-        .collect();
-    let mut a = Vec::with_capacity(full.frames() * ids.len() * 3);
-    for f in 0..full.frames() {
-        for c in &cols {
-            a.extend_from_slice(&full.get(f, *c));
-        }
-    }
-    Motion {
-        joints: ids,
-        rate_hz: full.rate_hz,
-        angles: a,
-        root_path: None,
-    }
 }
 
 /// What one seeded run gives.
@@ -182,7 +156,8 @@ fn one_run(
 /// Runs the study for `source` at `levels`, [`SEEDS`] seeds each.
 pub fn run(source: Source, levels: &[f64]) -> Study {
     let model = builtin::thesis();
-    let motion = gait_motion_thesis(&model);
+    let motion =
+        gait_motion_for(&model, CYCLE_S, RATE_HZ).expect("the thesis joints are in the demo");
     let exact = markers(&model, &motion);
     let jobs: Vec<(usize, u64)> = (0..levels.len())
         .flat_map(|l| (0..SEEDS).map(move |s| (l, s)))

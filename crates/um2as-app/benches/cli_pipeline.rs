@@ -92,17 +92,19 @@ fn report(key: &str, value: f64, unit: &str, what: &str) {
     println!("RESULT {key} {value} {unit} {what}");
 }
 
-fn whole_body_trial(frames: usize) -> Trial {
-    let model = builtin::whole_body();
-    let sk = skeleton::whole_body(&skeleton::Anthropometry::from_height(1.75));
-    let motion = demo::gait_motion(frames as f64 / 100.0, 100.0);
-    kinematics::generate(&model, &sk, &motion).expect("the demo fits its model")
+/// `frames` of the demo's gait at 100 Hz on a built-in model whose joints the demo has.
+fn gait_trial(model: &BodyModel, frames: usize) -> Trial {
+    let sk = skeleton::for_model(model, &skeleton::Anthropometry::from_height(1.75))
+        .expect("a built-in model");
+    let motion = demo::gait_motion_for(model, frames as f64 / 100.0, 100.0)
+        .expect("a model of the demo's joints");
+    kinematics::generate(model, &sk, &motion).expect("the demo fits its model")
 }
 
 fn main() {
     let o = options();
     let t = Instant::now();
-    let trial = whole_body_trial(o.frames);
+    let trial = gait_trial(&builtin::whole_body(), o.frames);
     eprintln!(
         "generated {} frames × {} markers in {:.1} s",
         trial.frames(),
@@ -150,17 +152,10 @@ fn main() {
     }
 }
 
-/// The thesis model's trial (22 markers, 8 joints: the configuration of issue #6's target).
-fn thesis_trial(frames: usize) -> Trial {
-    let model = builtin::thesis();
-    let sk = skeleton::thesis(&skeleton::Anthropometry::from_height(1.75));
-    let motion = demo::thesis_gait_motion(frames as f64 / 100.0, 100.0);
-    kinematics::generate(&model, &sk, &motion).expect("the demo fits its model")
-}
-
 fn analysis(trial: &Trial, runs: usize) {
+    // The thesis model: 22 markers, 8 joints, the configuration of issue #6's target.
     let thesis = builtin::thesis();
-    let thesis_trial = thesis_trial(trial.frames());
+    let thesis_trial = gait_trial(&thesis, trial.frames());
     analysis_speed(&thesis_trial, &thesis, runs, ("", "thesis model"));
     drop(thesis_trial);
     let model = builtin::whole_body();

@@ -67,37 +67,41 @@ pub fn gait_motion(seconds: f64, rate_hz: f64) -> Motion {
     }
 }
 
-/// The same gait pattern on the thesis's one-side model ([`builtin::thesis`]: 22 markers,
-/// 8 joints): each joint takes the whole-body column of its own id or, for the limbs, of
-/// `right_<id>`.
+/// The same gait pattern on any model whose joints the whole-body demo has: each joint takes
+/// the whole-body column of its own id or, failing that, of `right_<id>` (so the thesis's
+/// one-side model, [`builtin::thesis`], moves as the right side does). `None` when a joint has
+/// neither.
 ///
 /// ```
-/// let m = um2as_genmark::demo::thesis_gait_motion(1.0, 100.0);
+/// use um2as_core::model::builtin;
+/// let m = um2as_genmark::demo::gait_motion_for(&builtin::thesis(), 1.0, 100.0).unwrap();
 /// assert_eq!((m.joints.len(), m.frames()), (8, 100));
+/// let mut jaw = builtin::thesis();
+/// jaw.joints[0].id = "jaw".into(); // no such joint in the demo
+/// assert!(um2as_genmark::demo::gait_motion_for(&jaw, 1.0, 100.0).is_none());
 /// ```
-pub fn thesis_gait_motion(seconds: f64, rate_hz: f64) -> Motion {
+pub fn gait_motion_for(model: &BodyModel, seconds: f64, rate_hz: f64) -> Option<Motion> {
     let full = gait_motion(seconds, rate_hz);
-    let joints: Vec<String> = builtin::thesis().joints.into_iter().map(|j| j.id).collect();
-    let columns: Vec<usize> = joints
+    let joints: Vec<String> = model.joints.iter().map(|j| j.id.clone()).collect();
+    let columns = joints
         .iter()
         .map(|id| {
             full.column(id)
                 .or_else(|| full.column(&format!("right_{id}")))
-                .unwrap_or_else(|| panic!("the whole-body demo has no column for {id}"))
         })
-        .collect();
+        .collect::<Option<Vec<usize>>>()?;
     let mut angles = Vec::with_capacity(full.frames() * columns.len() * 3);
     for frame in 0..full.frames() {
         for &c in &columns {
             angles.extend_from_slice(&full.get(frame, c));
         }
     }
-    Motion {
+    Some(Motion {
         joints,
         rate_hz,
         angles,
         root_path: None,
-    }
+    })
 }
 
 /// The demo trial: 6 s of gait-like motion of the whole-body model at 100 Hz, markers in mm,
