@@ -90,7 +90,7 @@ when the report was written: $load (other work on the machine slows every figure
 \`um2as_genmark\` (\`demo::gait_motion\`, \`kinematics::generate\`, \`skeleton::whole_body\`):
 $mem_mb MiB of positions in memory, $file_mb MiB as marker CSV. The analysis rows are also
 measured on $FRAMES frames of the thesis model (22 markers, 8 joints: the issue's configuration
-for its target; \`demo::thesis_gait_motion\`, \`skeleton::thesis\`).
+for its target; \`demo::gait_motion_for\`, \`skeleton::thesis\`).
 
 In-memory figures come from \`cargo bench -p um2as-app --bench cli_pipeline\` (median of 3 runs;
 calibration: median of 101), single thread unless the row says otherwise. Reference figures are the issue's, measured on this
