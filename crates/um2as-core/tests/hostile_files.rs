@@ -7,9 +7,8 @@
 //! `c3d_tolerant.rs` (non-UTF-8 labels, non-finite data) rather than repeat them: here every
 //! prefix of a file the crate's own writer made is refused with the error of where it was cut.
 //!
-//! Tests named `issue_7_*` pin behaviour found while fuzzing (or reading the readers) that is
-//! arguably wrong; each has a FIXME saying what, and asserts what the reader does today (the
-//! readers' owners decide).
+//! Tests named `issue_7_*` are regressions for behaviour found while fuzzing (or reading the
+//! readers) and since fixed; each says what was wrong.
 
 use um2as_core::io::c3d::{self, C3dError};
 use um2as_core::io::text::{TextError, TextErrorKind};
@@ -104,14 +103,20 @@ fn tdc_wrong_magic_is_a_header_error_on_line_1() {
     );
 }
 
-/// FIXME(issue 7): a TDC file that ends inside its key/value header reports line 0 (lines
-/// start at 1); the missing `rate_hz` line is line 2 (`header_value` in `io/tdc.rs` passes 0).
+/// Regression (issue 7): a TDC file that ends inside its key/value header reported line 0;
+/// it names the missing line, here the `rate_hz` line 2.
 #[test]
-fn issue_7_tdc_truncated_header_reports_line_0() {
+fn issue_7_tdc_truncated_header_names_the_missing_line() {
     let e = tdc_err(b"UM2AS-TDC\t1\n");
-    assert_eq!(at(&e), (0, None));
+    assert_eq!(at(&e), (2, None));
     assert!(
         matches!(&e.kind, TextErrorKind::UnexpectedEnd { expected } if expected.contains("rate_hz")),
+        "{e}"
+    );
+    let e = tdc_err(b"UM2AS-TDC\t1\nrate_hz\t100\n");
+    assert_eq!(at(&e), (3, None));
+    assert!(
+        matches!(&e.kind, TextErrorKind::UnexpectedEnd { expected } if expected.contains("unit")),
         "{e}"
     );
 }
@@ -255,13 +260,12 @@ fn angle_file_non_utf8_title_is_not_utf8_on_line_1() {
     assert_eq!((at(&e), e.kind), ((1, None), TextErrorKind::NotUtf8));
 }
 
-/// FIXME(issue 7): the missing line is line 2, but the angle-file reader names line 1 for
-/// every early end (its `end` closure in `io/angle_file.rs` always passes 1); the calibration
-/// and storage readers name the missing line.
+/// Regression (issue 7): the angle-file reader named line 1 for every early end; like the
+/// calibration and storage readers it names the missing line, here line 2.
 #[test]
-fn issue_7_angle_file_truncated_after_the_titles_reports_line_1() {
+fn issue_7_angle_file_truncated_after_the_titles_names_line_2() {
     let e = angle_file::parse(b"Knee Angles\t\t\n").unwrap_err();
-    assert_eq!(at(&e), (1, None));
+    assert_eq!(at(&e), (2, None));
     assert!(
         matches!(&e.kind, TextErrorKind::UnexpectedEnd { expected } if expected.contains("Phi")),
         "{e}"

@@ -125,15 +125,16 @@ pub fn read(mut reader: impl Read) -> Result<AngleFile, AngleFileError> {
 /// [`TextError`] naming the line and field of the first problem.
 pub fn parse(bytes: &[u8]) -> Result<AngleFile, TextError> {
     let mut it = lines(bytes);
-    let end = |what: &str| {
+    // The file ended where line `line` should have been.
+    let end = |line: usize, what: &str| {
         TextError::at(
-            1,
+            line,
             TextErrorKind::UnexpectedEnd {
                 expected: what.into(),
             },
         )
     };
-    let (n, l1) = it.next().ok_or_else(|| end("the joint titles"))?;
+    let (n, l1) = it.next().ok_or_else(|| end(1, "the joint titles"))?;
     let l1 = std::str::from_utf8(l1).map_err(|_| TextError::at(n, TextErrorKind::NotUtf8))?;
     let joints: Vec<String> = l1
         .split('\t')
@@ -150,7 +151,9 @@ pub fn parse(bytes: &[u8]) -> Result<AngleFile, TextError> {
             },
         ));
     }
-    let (n, l2) = it.next().ok_or_else(|| end("the Phi/Theta/Psi line"))?;
+    let (n, l2) = it
+        .next()
+        .ok_or_else(|| end(n + 1, "the Phi/Theta/Psi line"))?;
     let l2 = String::from_utf8_lossy(l2);
     let want: Vec<&str> = joints
         .iter()

@@ -63,11 +63,15 @@ fn text(bytes: &[u8], line: usize) -> Result<&str, TextError> {
     std::str::from_utf8(bytes).map_err(|_| TextError::at(line, TextErrorKind::NotUtf8))
 }
 
-fn header_value<'a>(src: &'a mut impl LineSource, key: &str) -> Result<(usize, &'a str), TdcError> {
+fn header_value<'a>(
+    src: &'a mut impl LineSource,
+    key: &str,
+    line: usize,
+) -> Result<(usize, &'a str), TdcError> {
     let expected = || format!("'{key}<TAB>value'");
     let (n, l) = src.next_line()?.ok_or_else(|| {
         TextError::at(
-            0,
+            line,
             TextErrorKind::UnexpectedEnd {
                 expected: expected(),
             },
@@ -128,7 +132,7 @@ fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
         )
         .into());
     }
-    let (n, rate) = header_value(src, "rate_hz")?;
+    let (n, rate) = header_value(src, "rate_hz", n + 1)?;
     let rate_hz = parse_number(rate.as_bytes())
         .filter(|r| *r > 0.0 && r.is_normal())
         .ok_or_else(|| {
@@ -141,7 +145,7 @@ fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
                 )),
             )
         })?;
-    let (n, unit) = header_value(src, "unit")?;
+    let (n, unit) = header_value(src, "unit", n + 1)?;
     let unit = LengthUnit::parse(unit).ok_or_else(|| {
         TextError::at_field(
             n,
@@ -152,7 +156,7 @@ fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
             )),
         )
     })?;
-    let (n, ff) = header_value(src, "first_frame")?;
+    let (n, ff) = header_value(src, "first_frame", n + 1)?;
     let first_frame: u32 = ff.parse().map_err(|_| {
         TextError::at_field(
             n,
