@@ -6,7 +6,10 @@
 //! past ±180°, and chunk boundaries.
 
 use nalgebra::Matrix3;
-use um2as_core::analysis::{Selection, analyse, analyse_parallel, analyse_portable};
+use um2as_core::analysis::{
+    AnalysisError, Selection, analyse, analyse_avx2, analyse_into, analyse_parallel,
+    analyse_portable,
+};
 use um2as_core::angle_table::{AngleTable, Flags};
 use um2as_core::continuity::Tracker;
 use um2as_core::euler::{EulerAngles, Sequence};
@@ -95,11 +98,20 @@ fn one_frame_at_a_time(
     (angles, flags)
 }
 
-/// `analyse` (AVX2 where the CPU has it), its baseline build and `analyse_parallel` all match
-/// the one-frame path.
+/// `analyse` (AVX-512 or AVX2 where the CPU has them), its baseline and AVX2 builds,
+/// `analyse_parallel` and `analyse_into` (into a table of another shape) all match the
+/// one-frame path.
 fn assert_matches(trial: &Trial, model: &BodyModel, sel: &Selection) -> AngleTable {
     let want = one_frame_at_a_time(trial, model, sel);
     assert_same(&analyse_portable(trial, model, sel).unwrap(), &want);
+    assert_same(&analyse_avx2(trial, model, sel).unwrap(), &want);
+    let first_frame = Selection {
+        frames: Some(0..1),
+        ..sel.clone()
+    };
+    let mut reused = analyse(trial, model, &first_frame).unwrap();
+    analyse_into(trial, model, sel, &mut reused).unwrap();
+    assert_same(&reused, &want);
     assert_same(&analyse_parallel(trial, model, sel).unwrap(), &want);
     let table = analyse(trial, model, sel).unwrap();
     assert_same(&table, &want);
@@ -249,4 +261,50 @@ fn issue_6_bulk_analysis_is_the_one_frame_path_through_gimbal_lock_and_past_180_
         [0.3 + flip, 0.2, -0.4 + flip]
     });
     assert_matches(&trial, &model, &sel);
+}
+
+#[test]
+fn issue_6_analyse_into_leaves_the_table_as_it_was_on_an_error() {
+    let model = builtin::thesis();
+    let trial = head_over_thorax(300, |t| [0.01 * t as f64, 0.2, -0.1]);
+    let sel = Selection::joints(&model, &["c7_t1"]);
+    let mut table = analyse(&trial, &model, &sel).unwrap();
+    let before = table.clone();
+    let past_the_end = Selection {
+        frames: Some(200..400),
+        ..sel.clone()
+    };
+    assert!(matches!(
+        analyse_into(&trial, &model, &past_the_end, &mut table),
+        Err(AnalysisError::BadRange {
+            end: 400,
+            frames: 300,
+            ..
+        })
+    ));
+    let mut unknown = sel.clone();
+    unknown
+        .joints
+        .push(("no_such_joint".to_owned(), sel.joints[0].1));
+    assert_eq!(
+        analyse_into(&trial, &model, &unknown, &mut table),
+        Err(AnalysisError::UnknownJoint("no_such_joint".to_owned()))
+    );
+    assert_eq!(table.raw_angles(), before.raw_angles());
+    assert_eq!(table.columns, before.columns);
+    // And a good call replaces it: a shorter range, fewer rows.
+    let later = Selection {
+        frames: Some(100..150),
+        ..sel.clone()
+    };
+    analyse_into(&trial, &model, &later, &mut table).unwrap();
+    assert_eq!((table.frames(), table.start_frame), (50, 100));
+    let want = analyse(&trial, &model, &later).unwrap();
+    assert!(
+        table
+            .raw_angles()
+            .iter()
+            .zip(want.raw_angles())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
 }

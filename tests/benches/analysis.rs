@@ -10,7 +10,9 @@
 //! ```
 
 use std::time::Instant;
-use um2as_core::analysis::{Selection, analyse, analyse_parallel};
+use um2as_core::analysis::{
+    Selection, analyse, analyse_into, analyse_parallel, analyse_parallel_into,
+};
 use um2as_core::model::builtin;
 use um2as_genmark::demo::gait_motion_for;
 
@@ -35,26 +37,41 @@ fn main() {
         let trial = um2as_tests::markers(&model, &motion);
         let sel = Selection::all(&model);
         let jf = (trial.frames() * model.joints.len()) as f64;
-        let entries = [
-            ("analyse, 1 thread", analyse as fn(&_, &_, &_) -> _),
-            ("analyse_parallel, all cores", analyse_parallel),
+        // Each way, with a fresh table per run (as `analyse` returns it) and into one table
+        // reused from run to run (`analyse_into`: no allocation, no first touch of its pages).
+        let ways = [
+            (
+                "1 thread",
+                analyse as fn(&_, &_, &_) -> _,
+                analyse_into as fn(&_, &_, &_, &mut _) -> _,
+            ),
+            ("all cores", analyse_parallel, analyse_parallel_into),
         ];
-        for (what, run) in &entries[..if one_thread { 1 } else { 2 }] {
-            let mut times = Vec::new();
-            for _ in 0..runs.max(1) {
-                let t = Instant::now();
-                let table = run(&trial, &model, &sel).unwrap();
-                times.push(t.elapsed().as_secs_f64());
-                std::hint::black_box(table);
+        for (what, fresh, into) in &ways[..if one_thread { 1 } else { 2 }] {
+            let mut reused = fresh(&trial, &model, &sel).unwrap();
+            for table in ["fresh table", "reused table"] {
+                let mut times = Vec::new();
+                for _ in 0..runs.max(1) {
+                    let t = Instant::now();
+                    if table == "fresh table" {
+                        let made = fresh(&trial, &model, &sel).unwrap();
+                        times.push(t.elapsed().as_secs_f64());
+                        std::hint::black_box(made);
+                    } else {
+                        into(&trial, &model, &sel, &mut reused).unwrap();
+                        times.push(t.elapsed().as_secs_f64());
+                        std::hint::black_box(&reused);
+                    }
+                }
+                times.sort_by(f64::total_cmp);
+                let median = times[times.len() / 2];
+                println!(
+                    "{name}, {what}, {table}: {} frames × {} joints, median {median:.3} s, {:.2} M joint-frames/s",
+                    trial.frames(),
+                    model.joints.len(),
+                    jf / median / 1e6
+                );
             }
-            times.sort_by(f64::total_cmp);
-            println!(
-                "{name} {what}: {} frames × {} joints, median {:.3} s, {:.2} M joint-frames/s",
-                trial.frames(),
-                model.joints.len(),
-                times[times.len() / 2],
-                jf / times[times.len() / 2] / 1e6
-            );
         }
     }
 }

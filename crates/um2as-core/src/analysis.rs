@@ -129,7 +129,7 @@ pub fn analyse(
     model: &BodyModel,
     selection: &Selection,
 ) -> Result<AngleTable, AnalysisError> {
-    analyse_with(trial, model, selection, Vectors::Detect, Threads::One)
+    analyse_with(trial, model, selection, Vectors::Detect, Threads::One, None).map(fresh)
 }
 
 /// [`analyse`] on every thread of the current rayon pool (all cores unless the caller
@@ -168,7 +168,85 @@ pub fn analyse_parallel(
     model: &BodyModel,
     selection: &Selection,
 ) -> Result<AngleTable, AnalysisError> {
-    analyse_with(trial, model, selection, Vectors::Detect, Threads::Pool)
+    analyse_with(
+        trial,
+        model,
+        selection,
+        Vectors::Detect,
+        Threads::Pool,
+        None,
+    )
+    .map(fresh)
+}
+
+/// [`analyse`] into `table`, reusing its memory: for analyses run again and again (a changed
+/// selection in the app, trial after trial in a batch), the allocation and the first touch of
+/// a fresh table's pages are saved (a quarter of the time on a 1 M-frame trial). What `table`
+/// held is replaced; on an error it is left as it was.
+///
+/// ```
+/// use um2as_core::analysis::{analyse, analyse_into, Selection};
+/// use um2as_core::model::builtin;
+/// use um2as_core::{trial::Trial, units::LengthUnit};
+/// let model = builtin::thesis();
+/// let labels: Vec<String> = ["head", "thorax"]
+///     .iter()
+///     .flat_map(|s| ["front", "back", "y"].map(|m| format!("{s}_{m}")))
+///     .collect();
+/// let trial = |turn: f64| {
+///     // The head turned about z by `turn` rad over a still thorax, for 100 frames.
+///     let (c, s) = (turn.cos(), turn.sin());
+///     let frame = [50.0 * c, 50.0 * s, 0.0, -50.0 * c, -50.0 * s, 0.0, -80.0 * s, 80.0 * c, 0.0,
+///         50.0, 0.0, 0.0, -50.0, 0.0, 0.0, 0.0, 80.0, 0.0];
+///     Trial::new(labels.clone(), 100.0, LengthUnit::Millimetre, frame.repeat(100)).unwrap()
+/// };
+/// let sel = Selection::joints(&model, &["c7_t1"]);
+/// let mut table = analyse(&trial(0.1), &model, &sel).unwrap();
+/// // The next trial into the same memory.
+/// let next = trial(0.2);
+/// analyse_into(&next, &model, &sel, &mut table).unwrap();
+/// assert!((table.angles(99, 0).phi - 0.2).abs() < 1e-12);
+/// assert_eq!(table, analyse(&next, &model, &sel).unwrap());
+/// ```
+///
+/// # Errors
+/// As [`analyse`].
+pub fn analyse_into(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+    table: &mut AngleTable,
+) -> Result<(), AnalysisError> {
+    analyse_with(
+        trial,
+        model,
+        selection,
+        Vectors::Detect,
+        Threads::One,
+        Some(table),
+    )
+    .map(drop)
+}
+
+/// [`analyse_parallel`] into `table`, reusing its memory, as [`analyse_into`] does.
+///
+/// # Errors
+/// As [`analyse`].
+pub fn analyse_parallel_into(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+    table: &mut AngleTable,
+) -> Result<(), AnalysisError> {
+    analyse_with(
+        trial,
+        model,
+        selection,
+        Vectors::Detect,
+        Threads::Pool,
+        Some(table),
+    )
+    .map(drop)
 }
 
 /// [`analyse`] with the bulk loops compiled for the target's baseline instructions only, for
@@ -182,16 +260,45 @@ pub fn analyse_portable(
     model: &BodyModel,
     selection: &Selection,
 ) -> Result<AngleTable, AnalysisError> {
-    analyse_with(trial, model, selection, Vectors::Portable, Threads::One)
+    analyse_with(
+        trial,
+        model,
+        selection,
+        Vectors::Portable,
+        Threads::One,
+        None,
+    )
+    .map(fresh)
 }
 
+/// [`analyse`] with the bulk loops compiled for AVX2 where the CPU has it, even if it has
+/// AVX-512 (else the baseline), for tests that the vector paths give the same bits.
+///
+/// # Errors
+/// As [`analyse`].
+#[doc(hidden)]
+pub fn analyse_avx2(
+    trial: &Trial,
+    model: &BodyModel,
+    selection: &Selection,
+) -> Result<AngleTable, AnalysisError> {
+    analyse_with(trial, model, selection, Vectors::Avx2, Threads::One, None).map(fresh)
+}
+
+/// The table [`analyse_with`] made, when it was given none.
+fn fresh(table: Option<AngleTable>) -> AngleTable {
+    table.unwrap_or_else(|| unreachable!("analyse_with makes a table when given none"))
+}
+
+/// The analysis, into `into` when given (`Ok(None)` then), else into a new table.
 fn analyse_with(
     trial: &Trial,
     model: &BodyModel,
     selection: &Selection,
     vectors: Vectors,
     threads: Threads,
-) -> Result<AngleTable, AnalysisError> {
+    into: Option<&mut AngleTable>,
+) -> Result<Option<AngleTable>, AnalysisError> {
     if selection.joints.is_empty() {
         return Err(AnalysisError::NothingSelected);
     }
@@ -261,15 +368,16 @@ fn analyse_with(
             motions: j.motions.clone(),
         });
     }
-    let mut table = AngleTable::zeroed(columns, range.start, trial.rate_hz(), range.len());
-    engine::run(
-        trial,
-        &resolved,
-        &joints,
-        &mut trackers,
-        range,
-        &mut table,
-        (vectors, threads),
-    );
-    Ok(table)
+    let (start, rate, frames) = (range.start, trial.rate_hz(), range.len());
+    let mut made = None;
+    let table = match into {
+        Some(t) => {
+            t.reshape(columns, start, rate, frames);
+            t
+        }
+        None => made.insert(AngleTable::zeroed(columns, start, rate, frames)),
+    };
+    let how = (vectors, threads);
+    engine::run(trial, &resolved, &joints, &mut trackers, range, table, how);
+    Ok(made)
 }

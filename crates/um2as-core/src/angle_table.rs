@@ -106,6 +106,24 @@ impl AngleTable {
         }
     }
 
+    /// This table made `frames` rows for `columns`, its memory kept: the cells it already has
+    /// are left as they are (the analysis overwrites every one), only a longer table's new
+    /// cells are zeroed.
+    pub(crate) fn reshape(
+        &mut self,
+        columns: Vec<AngleColumn>,
+        start_frame: usize,
+        rate_hz: f64,
+        frames: usize,
+    ) {
+        let j = columns.len();
+        self.columns = columns;
+        self.start_frame = start_frame;
+        self.rate_hz = rate_hz;
+        self.angles.resize(frames * j * 3, 0.0);
+        self.flags.resize(frames * j, Flags::NONE);
+    }
+
     /// A table from raw parts (radians), e.g. read from a file.
     ///
     /// # Panics

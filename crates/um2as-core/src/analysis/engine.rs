@@ -2,7 +2,8 @@
 //! and three phases per batch of chunks:
 //!
 //! 1. per chunk: segment rotations, each joint's principal solutions and the continuity
-//!    prepass (the vectorised bulk of the work; compiled for AVX2 too, chosen at run time);
+//!    prepass (the vectorised bulk of the work; compiled for AVX2 and AVX-512 too, chosen at
+//!    run time);
 //! 2. per joint: the sequential continuity choice over the batch's chunks in order;
 //! 3. per chunk: the chosen angles, signed, and the flags into the table's rows.
 //!
@@ -40,8 +41,11 @@ pub(super) struct JointPlan {
 /// Which machine instructions the bulk loops use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Vectors {
-    /// The widest the CPU has (AVX2 on x86-64 when present), found at run time.
+    /// The widest the CPU has (on x86-64 AVX-512, else AVX2, when present), found at run time.
     Detect,
+    /// AVX2 where the CPU has it, even if it has AVX-512 (so that a test can check that build
+    /// on any machine).
+    Avx2,
     /// The target's baseline (SSE2 on x86-64).
     Portable,
 }
@@ -68,8 +72,9 @@ struct Segments {
     frames: Range<usize>,
     /// Per segment: 9 elements × CHUNK frames, row-major elements.
     rotations: Vec<Vec<f64>>,
-    /// Per segment and frame: why the frame could not be built.
-    errors: Vec<Vec<Option<FrameError>>>,
+    /// Per segment: the frames that could not be built, and why, in frame order (usually
+    /// none).
+    failures: Vec<Vec<(usize, FrameError)>>,
     lanes: MarkerLanes,
     /// One frame, for the frames the bulk path leaves to [`ResolvedFrame::build`].
     frame: Vec<f64>,
@@ -129,18 +134,11 @@ pub(super) fn run(
             segments: Segments {
                 frames: 0..0,
                 rotations: vec![vec![0.0; 9 * CHUNK]; resolved.len()],
-                errors: vec![vec![None; CHUNK]; resolved.len()],
+                failures: vec![Vec::new(); resolved.len()],
                 lanes: MarkerLanes::new(trial.markers(), CHUNK),
                 frame: Vec::with_capacity(3 * trial.markers()),
             },
-            // On one thread the joints take turns with one set of lanes.
-            joints: (0..if threads == Threads::One {
-                1
-            } else {
-                joints.len()
-            })
-                .map(|_| JointLanes::new())
-                .collect(),
+            joints: (0..joints.len()).map(|_| JointLanes::new()).collect(),
         })
         .collect();
     let mut by_joint: Vec<Vec<JointLanes>> = (0..joints.len())
@@ -247,13 +245,23 @@ enum Mode<'a> {
 }
 
 impl Chunk {
-    /// The chunk's work, with the bulk loops compiled for AVX2 when the CPU has it. The same
+    /// The chunk's work, with the bulk loops compiled for AVX-512 or AVX2 when the CPU has
+    /// them (three builds of the same source: the baseline, AVX2, AVX-512F). The same
     /// operations in the same order, only in wider registers (Rust never fuses a multiply and
     /// an add), so the result is the same to the last bit; `tests/bulk_equivalence.rs` checks
     /// it.
     fn work(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         #[cfg(target_arch = "x86_64")]
-        if shared.vectors == Vectors::Detect && std::arch::is_x86_feature_detected!("avx2") {
+        if shared.vectors == Vectors::Detect && std::arch::is_x86_feature_detected!("avx512f") {
+            #[allow(unsafe_code)] // calling an AVX-512 function, on a CPU that has AVX-512F
+            // SAFETY: `work_avx512` only needs AVX-512F, which the check above found.
+            unsafe {
+                self.work_avx512(shared, mode);
+            }
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if shared.vectors != Vectors::Portable && std::arch::is_x86_feature_detected!("avx2") {
             #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2
             // SAFETY: `work_avx2` only needs AVX2, which the check above found.
             unsafe {
@@ -261,6 +269,12 @@ impl Chunk {
             }
             return;
         }
+        self.work_body(shared, mode);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn work_avx512(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         self.work_body(shared, mode);
     }
 
@@ -277,10 +291,10 @@ impl Chunk {
         let seg = &mut self.segments;
         seg.lanes.load(shared.trial.positions(), seg.frames.clone());
         for (s, r) in shared.resolved.iter().enumerate() {
-            r.build_rotations(
+            r.build_rotations_into(
                 &mut seg.lanes,
                 &mut seg.rotations[s],
-                &mut seg.errors[s],
+                &mut seg.failures[s],
                 &mut seg.frame,
             );
         }
@@ -296,23 +310,19 @@ impl Chunk {
                 angles,
                 flags,
             } => {
-                let j = shared.joints.len();
-                let jl = &mut self.joints[0];
-                for (jn, (plan, tracker)) in shared.joints.iter().zip(trackers).enumerate() {
+                let work = shared.joints.iter().zip(trackers).zip(&mut self.joints);
+                for ((plan, tracker), jl) in work {
                     joint_bulk(seg, plan, jl);
                     track(tracker, plan, jl, seg);
-                    write_joint(seg, (jn, j), plan, jl, angles, flags);
                 }
+                write_rows(seg, shared.joints, &self.joints, angles, flags);
             }
         }
     }
 
-    /// Phase 3: this chunk's rows (frame-major, then joint; 3 angles per joint-frame).
+    /// Phase 3: this chunk's rows of the table.
     fn write(&self, joints: &[JointPlan], angles: &mut [f64], flags: &mut [Flags]) {
-        let j = joints.len();
-        for (jn, (plan, jl)) in joints.iter().zip(&self.joints).enumerate() {
-            write_joint(&self.segments, (jn, j), plan, jl, angles, flags);
-        }
+        write_rows(&self.segments, joints, &self.joints, angles, flags);
     }
 }
 
@@ -320,8 +330,9 @@ impl Chunk {
 #[inline(always)]
 fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
     let n = seg.frames.len();
-    for (t, v) in jl.valid[..n].iter_mut().enumerate() {
-        *v = failed(seg, plan, t).is_none();
+    jl.valid[..n].fill(true);
+    for (t, _) in failures(seg, plan) {
+        jl.valid[t] = false;
     }
     if !plan.full {
         return;
@@ -347,52 +358,52 @@ fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
     );
 }
 
-/// Joint `jn` of `j`'s column of a chunk's rows: the chosen angles signed, and the flags.
+/// A chunk's rows of the table (frame-major, then joint; 3 angles per joint-frame): the
+/// chosen angles signed, and the flags (the run's bits are the table's flag bits). Row after
+/// row, in memory order, so that the table's cache lines are written whole; every joint-frame
+/// as if valid, without a branch. Then, where a joint's segments had errors, its frames
+/// without a rotation are rewritten.
 #[inline(always)]
-fn write_joint(
+fn write_rows(
     seg: &Segments,
-    (jn, j): (usize, usize),
-    plan: &JointPlan,
-    jl: &JointLanes,
+    joints: &[JointPlan],
+    lanes: &[JointLanes],
     angles: &mut [f64],
     flags: &mut [Flags],
 ) {
-    let n = seg.frames.len();
-    let [s0, s1, s2] = plan.signs;
-    let (c_phi, rest) = jl.angles.split_at(CHUNK);
-    let (c_theta, c_psi) = rest.split_at(CHUNK);
-    for t in 0..n {
-        let at = t * j + jn;
-        let out = &mut angles[3 * at..3 * at + 3];
-        if !jl.valid[t] {
-            out.fill(f64::NAN);
-            flags[at] = failed(seg, plan, t).map_or(Flags::NONE, flag_of);
-            continue;
+    let (n, j) = (seg.frames.len(), joints.len());
+    let rows = angles
+        .chunks_exact_mut(3 * j)
+        .zip(flags.chunks_exact_mut(j));
+    for (t, (row, row_flags)) in rows.take(n).enumerate() {
+        let cells = row.chunks_exact_mut(3).zip(row_flags);
+        for ((out, flag), (plan, jl)) in cells.zip(joints.iter().zip(lanes)) {
+            let [s0, s1, s2] = plan.signs;
+            out[0] = jl.angles[t] * s0;
+            out[1] = jl.angles[CHUNK + t] * s1;
+            out[2] = jl.angles[2 * CHUNK + t] * s2;
+            *flag = Flags(jl.bits[t] & (GIMBAL_LOCK | NEAR_LOCK));
         }
-        out[0] = c_phi[t] * s0;
-        out[1] = c_theta[t] * s1;
-        out[2] = c_psi[t] * s2;
-        let bits = jl.bits[t];
-        let lock = if bits & GIMBAL_LOCK != 0 {
-            Flags::GIMBAL_LOCK
-        } else {
-            Flags::NONE
-        };
-        let near = if bits & NEAR_LOCK != 0 {
-            Flags::NEAR_GIMBAL_LOCK
-        } else {
-            Flags::NONE
-        };
-        flags[at] = lock.with(near);
+    }
+    for (jn, plan) in joints.iter().enumerate() {
+        for (t, e) in failures(seg, plan) {
+            let at = t * j + jn;
+            angles[3 * at..3 * at + 3].fill(f64::NAN);
+            flags[at] = flag_of(e);
+        }
     }
 }
 
-/// Why frame `t` of the joint's segments could not be built, if it could not.
+/// The frames of the chunk where the joint's segments could not be built, and why: the distal
+/// segment's, then the proximal's (so that, written in this order, a frame where both failed
+/// keeps the proximal segment's reason, as the one-frame path gives it).
 #[inline(always)]
-fn failed(seg: &Segments, plan: &JointPlan, t: usize) -> Option<FrameError> {
-    plan.proximal
-        .and_then(|p| seg.errors[p][t])
-        .or(seg.errors[plan.distal][t])
+fn failures<'a>(
+    seg: &'a Segments,
+    plan: &JointPlan,
+) -> impl Iterator<Item = (usize, FrameError)> + 'a {
+    let proximal = plan.proximal.map_or(&[][..], |p| &seg.failures[p][..]);
+    seg.failures[plan.distal].iter().chain(proximal).copied()
 }
 
 /// The nine element lanes of a segment's rotations, `n` frames each.

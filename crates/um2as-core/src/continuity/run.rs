@@ -7,10 +7,11 @@ use super::{Tracker, near_lock_within_half_turn};
 use nalgebra::Matrix3;
 use std::f64::consts::PI;
 
-/// Per-frame result bits of [`Tracker::track_run`].
-pub(crate) const GIMBAL_LOCK: u8 = 1;
+/// Per-frame result bits of [`Tracker::track_run`]: the angle table's own flag bits, so that
+/// they are copied into it as they are.
+pub(crate) const GIMBAL_LOCK: u8 = crate::angle_table::Flags::GIMBAL_LOCK.0;
 /// See [`GIMBAL_LOCK`].
-pub(crate) const NEAR_LOCK: u8 = 2;
+pub(crate) const NEAR_LOCK: u8 = crate::angle_table::Flags::NEAR_GIMBAL_LOCK.0;
 
 /// One run's inputs, outputs and workspace, each indexed by the frame in the run.
 pub(crate) struct Run<'a> {

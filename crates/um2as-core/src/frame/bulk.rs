@@ -209,6 +209,7 @@ impl ResolvedFrame {
     /// `stride` = `rotations.len() / 9`. `errors[t]` says why frame `t` could not be built (the
     /// rotation there is left as it was). Same result as [`ResolvedFrame::build`] frame by
     /// frame, to the last bit; `frame` is a buffer for the frames that need that path.
+    /// Returns how many of the loaded frames could not be built.
     ///
     /// ```
     /// use um2as_core::frame::{FrameDefinition, MarkerLanes};
@@ -219,7 +220,7 @@ impl ResolvedFrame {
     /// let mut lanes = MarkerLanes::new(3, 2);
     /// lanes.load(&frames, 0..2);
     /// let (mut rot, mut err) = (vec![0.0; 18], vec![None; 2]);
-    /// r.build_rotations(&mut lanes, &mut rot, &mut err, &mut Vec::new());
+    /// assert_eq!(r.build_rotations(&mut lanes, &mut rot, &mut err, &mut Vec::new()), 1);
     /// assert_eq!([rot[0], rot[2 * 4], rot[2 * 8]], [1.0, 1.0, 1.0]); // frame 0: identity
     /// assert!(err[0].is_none() && err[1].is_some()); // frame 1: marker 2 missing
     /// ```
@@ -234,19 +235,44 @@ impl ResolvedFrame {
         rotations: &mut [f64],
         errors: &mut [Option<FrameError>],
         frame: &mut Vec<f64>,
+    ) -> usize {
+        let n = lanes.frames.len();
+        assert!(n <= errors.len());
+        errors[..n].fill(None);
+        let mut failures = Vec::new();
+        self.build_rotations_into(lanes, rotations, &mut failures, frame);
+        for &(t, e) in &failures {
+            errors[t] = Some(e);
+        }
+        failures.len()
+    }
+
+    /// [`ResolvedFrame::build_rotations`] with the frames that could not be built listed in
+    /// `failures` (cleared first), `(frame, why)` in frame order, instead of an error per frame:
+    /// the usual chunk has none, and nothing per frame is written for them.
+    #[inline(always)]
+    pub(crate) fn build_rotations_into(
+        &self,
+        lanes: &mut MarkerLanes,
+        rotations: &mut [f64],
+        failures: &mut Vec<(usize, FrameError)>,
+        frame: &mut Vec<f64>,
     ) {
+        failures.clear();
         let n = lanes.frames.len();
         let stride = rotations.len() / 9;
-        assert!(n <= errors.len() && n <= stride);
+        assert!(n <= stride);
         let Self::Axes {
             origin,
             primary,
             secondary,
         } = self
         else {
-            for (t, e) in errors[..n].iter_mut().enumerate() {
+            for t in 0..n {
                 lanes.frame_into(t, frame);
-                *e = write_pose(self.build(frame), rotations, stride, t);
+                if let Some(e) = write_pose(self.build(frame), rotations, stride, t) {
+                    failures.push((t, e));
+                }
             }
             return;
         };
@@ -291,16 +317,12 @@ impl ResolvedFrame {
                 *s |= if finite { 0 } else { COINCIDENT };
             }
         }
-        if s.iter().all(|&s| s == 0) {
-            errors[..n].fill(None); // the usual chunk: no branch per frame
-        } else {
-            for t in 0..n {
-                errors[t] = if s[t] == 0 {
-                    None
-                } else {
-                    lanes.frame_into(t, frame);
-                    write_pose(self.build(frame), rotations, stride, t)
-                };
+        if s.iter().any(|&s| s != 0) {
+            for t in (0..n).filter(|&t| s[t] != 0) {
+                lanes.frame_into(t, frame);
+                if let Some(e) = write_pose(self.build(frame), rotations, stride, t) {
+                    failures.push((t, e));
+                }
             }
         }
         lanes.vectors = vectors;
@@ -325,17 +347,18 @@ fn lanes_of<const A: usize, const B: usize>(
     let mut out: [&mut [f64]; 9] = std::array::from_fn(|_| rows.next().unwrap_or_default());
     assert!(out[8].len() == n);
     // Blocks of lanes copied through local arrays: with nothing that may alias, the block loop
-    // vectorises wherever this is inlined (also into the AVX2 build of the analysis). Full
-    // blocks and the tail are separate loops, so that the full blocks copy a fixed size (in
-    // registers; one loop for both would copy a variable length, by a `memcpy` call).
+    // vectorises wherever this is inlined (also into the vector builds of the analysis). Each
+    // block's arrays are its own values, so that they live in registers, not on the stack.
+    // Full blocks and the tail are separate loops, so that the full blocks copy a fixed size
+    // (one loop for both would copy a variable length, by a `memcpy` call).
     let src = [p0, p1, p2, q0, q1, q2];
-    let (mut inp, mut m, mut st) = ([[0.0; BLOCK]; 6], [[0.0; BLOCK]; 9], [0; BLOCK]);
     let full = n - n % BLOCK;
     for t0 in (0..full).step_by(BLOCK) {
+        let mut inp = [[0.0; BLOCK]; 6];
         for (i, s) in inp.iter_mut().zip(src) {
             i.copy_from_slice(&s[t0..t0 + BLOCK]);
         }
-        block::<A, B>(&inp, &mut m, &mut st);
+        let (m, st) = block::<A, B>(&inp);
         for (o, m) in out.iter_mut().zip(&m) {
             o[t0..t0 + BLOCK].copy_from_slice(m);
         }
@@ -343,10 +366,11 @@ fn lanes_of<const A: usize, const B: usize>(
     }
     if full < n {
         let w = n - full;
+        let mut inp = [[0.0; BLOCK]; 6];
         for (i, s) in inp.iter_mut().zip(src) {
             i[..w].copy_from_slice(&s[full..]);
         }
-        block::<A, B>(&inp, &mut m, &mut st);
+        let (m, st) = block::<A, B>(&inp);
         for (o, m) in out.iter_mut().zip(&m) {
             o[full..].copy_from_slice(&m[..w]);
         }
@@ -357,14 +381,13 @@ fn lanes_of<const A: usize, const B: usize>(
 /// Lanes in a block of [`lanes_of`].
 const BLOCK: usize = 8;
 
-/// The kernel on one block of lanes of [`lanes_of`]: `inp` is p then q `[component][lane]`,
-/// `m` the rotations `[element][lane]`, `st` the statuses.
+/// The kernel on one block of lanes of [`lanes_of`]: `inp` is p then q `[component][lane]`;
+/// gives the rotations `[element][lane]` and the statuses.
 #[inline(always)]
 fn block<const A: usize, const B: usize>(
     inp: &[[f64; BLOCK]; 6],
-    m: &mut [[f64; BLOCK]; 9],
-    st: &mut [u8; BLOCK],
-) {
+) -> ([[f64; BLOCK]; 9], [u8; BLOCK]) {
+    let (mut m, mut st) = ([[0.0; BLOCK]; 9], [0; BLOCK]);
     for l in 0..BLOCK {
         let (r, s) = kernel::<A, B>(
             [inp[0][l], inp[1][l], inp[2][l]],
@@ -375,6 +398,7 @@ fn block<const A: usize, const B: usize>(
         }
         st[l] = s;
     }
+    (m, st)
 }
 
 /// Writes a built pose's rotation to lane `t`; the error otherwise.
