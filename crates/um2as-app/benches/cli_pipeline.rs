@@ -18,7 +18,9 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use um2as_core::analysis::{AnalysisError, Selection, analyse, analyse_parallel};
+use um2as_core::analysis::{
+    AnalysisError, Selection, analyse, analyse_into, analyse_parallel, analyse_parallel_into,
+};
 use um2as_core::angle_table::AngleTable;
 use um2as_core::dlt::{self, ControlPoint};
 use um2as_core::io::{angles_csv, c3d, csv_markers, tdc, trc};
@@ -248,28 +250,44 @@ fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
 }
 
 /// Markers → joint angles of every joint of `model`, on one thread and on all cores; keys
-/// `analysis{suffix}` and `analysis_parallel{suffix}`.
+/// `analysis{suffix}` and `analysis_parallel{suffix}` for a fresh table per run (as `analyse`
+/// returns it), `…_reused{suffix}` for one table reused from run to run (`analyse_into`: no
+/// allocation and no first touch of the table's pages).
 fn analysis_speed(trial: &Trial, model: &BodyModel, runs: usize, (suffix, name): (&str, &str)) {
     let selection = Selection::all(model);
     let joint_frames = trial.frames() as f64 * model.joints.len() as f64;
     type Analyse = fn(&Trial, &BodyModel, &Selection) -> Result<AngleTable, AnalysisError>;
-    let ways: [(&str, Analyse, &str); 2] = [
-        ("analysis", analyse, "analyse, 1 thread"),
+    type Into = fn(&Trial, &BodyModel, &Selection, &mut AngleTable) -> Result<(), AnalysisError>;
+    let ways: [(&str, Analyse, Into, &str); 2] = [
+        ("analysis", analyse, analyse_into, "1 thread"),
         (
             "analysis_parallel",
             analyse_parallel,
-            "analyse_parallel, all cores",
+            analyse_parallel_into,
+            "all cores",
         ),
     ];
-    for (key, run, what) in ways {
+    let rate = |d: Duration| joint_frames / d.as_secs_f64() / 1e6;
+    for (key, fresh, into, what) in ways {
         let d = median(runs, || {
-            run(trial, model, &selection).expect("the trial fits")
+            fresh(trial, model, &selection).expect("the trial fits")
         });
         report(
             &format!("{key}{suffix}"),
-            joint_frames / d.as_secs_f64() / 1e6,
+            rate(d),
             "M joint-frames/s",
-            &format!("markers -> joint angles, {name} ({what})"),
+            &format!("markers -> joint angles, {name} ({what}, fresh table)"),
+        );
+        let mut table = fresh(trial, model, &selection).expect("the trial fits");
+        let d = median(runs, || {
+            into(trial, model, &selection, &mut table).expect("the trial fits");
+        });
+        black_box(&table);
+        report(
+            &format!("{key}_reused{suffix}"),
+            rate(d),
+            "M joint-frames/s",
+            &format!("markers -> joint angles, {name} ({what}, reused table)"),
         );
     }
 }
