@@ -41,11 +41,22 @@ fn atan_ratio(lo: f64, hi: f64) -> f64 {
     let x = select(big, lo - hi, lo) / select(big, lo + hi, hi);
     let base = select(big, FRAC_PI_4, 0.0);
     let z = x * x;
-    let mut g = ATAN[0];
-    for c in &ATAN[1..] {
-        g = g * z + c;
-    }
-    base + (x + x * (z * g))
+    base + (x + x * (z * poly(z)))
+}
+
+/// The polynomial [`ATAN`] at `z`, by Estrin's scheme: pairs of terms, then pairs of pairs,
+/// so that the chain of dependent operations is 7 long instead of Horner's 20 (a vector loop
+/// of `atan2` waits on that chain, not on the number of operations).
+#[inline(always)]
+fn poly(z: f64) -> f64 {
+    // a[i] is the coefficient of z^i.
+    let a = |i: usize| ATAN[10 - i];
+    let (z2, pair) = (z * z, |i: usize| a(i) + a(i + 1) * z);
+    let z4 = z2 * z2;
+    let q0 = pair(0) + pair(2) * z2;
+    let q1 = pair(4) + pair(6) * z2;
+    let q2 = pair(8) + a(10) * z2;
+    (q0 + q1 * z4) + q2 * (z4 * z4)
 }
 
 /// The angle of the point (x, y), in [−π, π], like `f64::atan2`; `(±0, ±0)` gives ±0 and NaN
