@@ -28,6 +28,16 @@ echo "== bench: in-memory steps on $FRAMES frames" >&2
 echo "== generating the trial" >&2
 "$BENCH" --bench --frames "$FRAMES" --write-trial "$WORK/trial.csv" >"$WORK/gen.txt"
 
+# The references that can run here (numpy, scipy), in this run, so that host speed cancels out
+# of their ratios; on a copy of 200 000 frames (their rates do not depend on the length).
+if python3 -c "import numpy, scipy" 2>/dev/null; then
+  echo "== references: scripts/reference.py (numpy, scipy)" >&2
+  python3 scripts/reference.py --frames 200000 | tee "$WORK/reference.txt" | grep -v '^RESULT' >&2
+else
+  echo "== references: numpy/scipy not installed, scripts/reference.py skipped" >&2
+  : >"$WORK/reference.txt"
+fi
+
 echo "== whole process: um2as angles trial.csv -o angles.csv" >&2
 /usr/bin/time -v target/release/um2as angles "$WORK/trial.csv" -o "$WORK/angles.csv" 2>"$WORK/time.txt"
 grep -E 'Elapsed|Maximum resident' "$WORK/time.txt" >&2
@@ -60,6 +70,7 @@ rss_kb=$(awk -F': ' '/Maximum resident set size/ { print $2 }' "$WORK/time.txt")
 user=$(awk -F': ' '/User time/ { print $2 }' "$WORK/time.txt")
 sys=$(awk -F': ' '/System time/ { print $2 }' "$WORK/time.txt")
 
+
 cpu_model=$(lscpu | awk -F': *' '/Model name/ { print $2; exit }')
 cores=$(nproc)
 # The build of the analysis's bulk loops that this CPU takes (chosen at run time).
@@ -71,6 +82,20 @@ load=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)
 # f FORMAT EXPR: awk arithmetic.
 f() { awk "BEGIN { printf \"$1\", $2 }"; }
 ok() { awk "BEGIN { print ($1) ? \"yes\" : \"**no**\" }"; }
+R="$WORK/reference.txt"
+ref_np=$(value numpy_angles "$R")
+ref_sp=$(value scipy_angles "$R")
+ref_tri=$(value numpy_triangulation "$R")
+if [ -n "$ref_np" ]; then
+  references="| reference (\`scripts/reference.py\`, this run) | its figure | um2as row | ratio |
+|---|---:|---|---:|
+| numpy closed form, markers → 8 joint angles | $(f "%.2f" "$ref_np") M joint-frames/s | thesis model, fresh table | $(f "%.2f" "$analysis / $ref_np") |
+| | | thesis model, reused table | $(f "%.2f" "$analysis_re / $ref_np") |
+| scipy \`Rotation.from_matrix(…).as_euler\` pipeline | $(f "%.2f" "$ref_sp") M joint-frames/s | thesis model, fresh table | $(f "%.2f" "$analysis / $ref_sp") |
+| numpy 2-camera linear triangulation (Cramer's rule, all points at once) | $(f "%.2f" "$ref_tri") M marker-frames/s | 2-camera triangulation | $(f "%.2f" "$tri / $ref_tri") |"
+else
+  references="Not measured in this run: numpy and scipy are not installed (\`pip install numpy scipy\`)."
+fi
 
 joints=14
 per100k=$(f "%.2f" "$wall * 100000 / $FRAMES")
@@ -126,6 +151,15 @@ re-analysing a trial or a batch going trial after trial can.
 | angle CSV write (\`io::angles_csv::write\`) | $(f "%.0f" "$write") MB/s | ≥ 200 | $(ok "$write >= 200") | | |
 | 2-camera triangulation (\`reconstruct::reconstruct\`) | $(f "%.2f" "$tri") M marker-frames/s | ≥ 30 | $(ok "$tri >= 30") | numpy 7 M | $(f "%.2f" "$tri / 7") |
 | 8-camera calibration, 27 points each (\`dlt::calibrate\`) | $(f "%.3f" "$calib") ms | < 1 ms | $(ok "$calib < 1") | | |
+
+### References measured in the same run
+
+The issue's reference figures above were measured once, elsewhere; these are measured by
+\`scripts/reference.py\` in this run, on this machine, so a slow or busy host slows both sides
+(same work: 22 markers, 9 segments, 8 joints, z-x-y Cardan angles; each written the fast way
+for its library, structure of arrays for numpy; Kinetics Toolkit and ezc3d are not run).
+
+$references
 
 ## Whole process
 

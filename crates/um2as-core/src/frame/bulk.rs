@@ -317,6 +317,7 @@ impl ResolvedFrame {
                 *s |= if finite { 0 } else { COINCIDENT };
             }
         }
+        // The usual chunk has no bad frame: one vectorised scan says so.
         if s.iter().any(|&s| s != 0) {
             for t in (0..n).filter(|&t| s[t] != 0) {
                 lanes.frame_into(t, frame);
