@@ -8,7 +8,8 @@
 //! 3. per chunk: the chosen angles, signed, and the flags into the table's rows.
 //!
 //! On one thread the phases are fused per chunk instead: each joint in turn goes from its
-//! decomposition to its rows while its buffers are in the L1 cache (same operations, same order).
+//! decomposition through its continuity choice while its buffers are in the cache, then the
+//! chunk's rows are written, row after row (same operations, same order).
 //!
 //! Phases 1 and 3 are independent across chunks and phase 2 across joints, so each may run in
 //! parallel (rayon); the operations and their order do not depend on that, so the result is
@@ -235,8 +236,8 @@ fn for_each<T: Send>(threads: Threads, items: &mut [T], f: impl Fn(&mut T) + Syn
 enum Mode<'a> {
     /// Phase 1 only: each joint's principal solutions and prepass, into its own lanes.
     Prepare,
-    /// On one thread: each joint in turn, through one set of lanes, from its decomposition to
-    /// its rows of the table (this chunk's rows), while its lanes are in the L1 cache.
+    /// On one thread: each joint in turn from its decomposition through its continuity choice,
+    /// while its lanes are in the cache; then this chunk's rows of the table.
     Fused {
         trackers: &'a mut [Tracker],
         angles: &'a mut [f64],
