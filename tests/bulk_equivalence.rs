@@ -12,7 +12,7 @@ use um2as_core::analysis::{
 };
 use um2as_core::angle_table::{AngleTable, Flags};
 use um2as_core::continuity::Tracker;
-use um2as_core::euler::{EulerAngles, Sequence};
+use um2as_core::euler::{EulerAngles, Sequence, relative_element};
 use um2as_core::frame::{FrameError, ResolvedFrame};
 use um2as_core::model::{BodyModel, LAB, Sign, builtin};
 use um2as_core::trial::Trial;
@@ -77,7 +77,10 @@ fn one_frame_at_a_time(
             // Element (r, c) summed over k in order, as the bulk path does; from the lab, D.
             let b = if proximal.is_some() {
                 Matrix3::from_fn(|r, c| {
-                    p[(0, r)] * d[(0, c)] + p[(1, r)] * d[(1, c)] + p[(2, r)] * d[(2, c)]
+                    relative_element(
+                        [p[(0, r)], p[(1, r)], p[(2, r)]],
+                        [d[(0, c)], d[(1, c)], d[(2, c)]],
+                    )
                 })
             } else {
                 d

@@ -446,10 +446,24 @@ impl Lane for Direct<'_> {
 /// The element of a product `Pᵀ·D`: the dot product of a column of `P` and a column of `D`.
 struct Product<'a>([(&'a [f64], &'a [f64]); 3]);
 
+/// Element (r, c) of `Pᵀ·D` from column r of P and column c of D: summed in order, by
+/// [`f64::mul_add`] (one rounding per term). The bulk and the one-frame paths of the analysis
+/// both compute it so, for the same bits.
+///
+/// ```
+/// use um2as_core::euler::relative_element;
+/// // Columns 0 of P and D, both the x axis: the (0, 0) element of Pᵀ·D is 1.
+/// assert_eq!(relative_element([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]), 1.0);
+/// ```
+#[inline(always)]
+pub fn relative_element(p: [f64; 3], d: [f64; 3]) -> f64 {
+    p[2].mul_add(d[2], p[1].mul_add(d[1], p[0] * d[0]))
+}
+
 impl Lane for Product<'_> {
     #[inline(always)]
     fn at(&self, t: usize) -> f64 {
         let [(p0, d0), (p1, d1), (p2, d2)] = &self.0;
-        p0[t] * d0[t] + p1[t] * d1[t] + p2[t] * d2[t]
+        relative_element([p0[t], p1[t], p2[t]], [d0[t], d1[t], d2[t]])
     }
 }

@@ -41,7 +41,7 @@ fn atan_ratio(lo: f64, hi: f64) -> f64 {
     let x = select(big, lo - hi, lo) / select(big, lo + hi, hi);
     let base = select(big, FRAC_PI_4, 0.0);
     let z = x * x;
-    base + (x + x * (z * poly(z)))
+    base + (z * poly(z)).mul_add(x, x)
 }
 
 /// The polynomial [`ATAN`] at `z`, by Estrin's scheme: pairs of terms, then pairs of pairs,
@@ -51,12 +51,12 @@ fn atan_ratio(lo: f64, hi: f64) -> f64 {
 fn poly(z: f64) -> f64 {
     // a[i] is the coefficient of z^i.
     let a = |i: usize| ATAN[10 - i];
-    let (z2, pair) = (z * z, |i: usize| a(i) + a(i + 1) * z);
+    let (z2, pair) = (z * z, |i: usize| a(i + 1).mul_add(z, a(i)));
     let z4 = z2 * z2;
-    let q0 = pair(0) + pair(2) * z2;
-    let q1 = pair(4) + pair(6) * z2;
-    let q2 = pair(8) + a(10) * z2;
-    (q0 + q1 * z4) + q2 * (z4 * z4)
+    let q0 = pair(2).mul_add(z2, pair(0));
+    let q1 = pair(6).mul_add(z2, pair(4));
+    let q2 = a(10).mul_add(z2, pair(8));
+    q2.mul_add(z4 * z4, q1.mul_add(z4, q0))
 }
 
 /// The angle of the point (x, y), in [−π, π], like `f64::atan2`; `(±0, ±0)` gives ±0 and NaN

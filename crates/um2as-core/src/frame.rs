@@ -384,8 +384,7 @@ pub fn axes_from(
     b: Axis,
     q: Vector3<f64>,
 ) -> Result<Matrix3<f64>, FrameError> {
-    let (p, q) = ([p.x, p.y, p.z], [q.x, q.y, q.z]);
-    let (m, status) = match (a.index(), b.index()) {
+    let kernel = |p, q| match (a.index(), b.index()) {
         (0, 1) => bulk::kernel::<0, 1>(p, q),
         (0, 2) => bulk::kernel::<0, 2>(p, q),
         (1, 0) => bulk::kernel::<1, 0>(p, q),
@@ -394,6 +393,15 @@ pub fn axes_from(
         (2, 1) => bulk::kernel::<2, 1>(p, q),
         _ => unreachable!("axes_from: two distinct axes (checked by FrameDefinition::resolve)"),
     };
+    let (p, q) = ([p.x, p.y, p.z], [q.x, q.y, q.z]);
+    let (mut m, mut status) = kernel(p, q);
+    let largest = p.iter().chain(&q).fold(0.0_f64, |m, v| m.max(v.abs()));
+    if status != 0 && largest > 0.0 && largest.is_finite() {
+        // Lengths far from 1 (beyond about 1e±50) leave the kernel's range: again at unit
+        // scale, by a power of two (exact: the same directions).
+        let s = 2f64.powi((-largest.log2().floor()).clamp(-1000.0, 1000.0) as i32);
+        (m, status) = kernel(p.map(|v| v * s), q.map(|v| v * s));
+    }
     if status & bulk::COINCIDENT != 0 {
         Err(FrameError::Coincident)
     } else if status & bulk::COLLINEAR != 0 {

@@ -145,3 +145,29 @@ fn degenerate_markers_give_typed_errors() {
         matches!(unknown, Err(um2as_core::frame::DefinitionError::UnknownMarker { label }) if label == "y")
     );
 }
+
+/// Regression for #6's one-division kernel (`1/|p|` and `1/|w|` from `1/(|p|·|w|)`, with
+/// `|w|²` of the order of `|p|⁴·|q|²`): the rotation is orthonormal to 1e-15 and the same, to
+/// 1e-15, for the same markers scaled by anything from 1e-300 to 1e300 (beyond 1e±50 by the
+/// retry at unit scale), and nearly collinear markers just above the 1e-6 threshold still
+/// build.
+#[test]
+fn issue_6_frames_from_one_division_are_orthonormal_at_any_scale() {
+    let def = FrameDefinition::three_marker("f", "b", "y");
+    let labels: Vec<String> = ["f", "b", "y"].map(String::from).to_vec();
+    let xyz = [103.1, 7.25, -40.0, -96.9, 12.5, -38.0, 3.0, 110.0, -35.5];
+    let base = build(&def, &labels, &xyz).unwrap().rotation;
+    for e in (-300..=300).step_by(20) {
+        let scale = 10f64.powi(e);
+        let r = build(&def, &labels, &xyz.map(|v| v * scale))
+            .unwrap_or_else(|err| panic!("scale 1e{e}: {err}"))
+            .rotation;
+        assert!((r - base).abs().max() < 1e-15, "scale 1e{e}");
+        let off = (r.transpose() * r - Matrix3::identity()).abs().max();
+        assert!(off < 1e-15, "scale 1e{e}: RᵀR − I = {off:e}");
+    }
+    // The secondary vector 2e-6 rad off the primary one: built, orthonormal.
+    let nearly = [1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 3.0, 2e-6 * 4.0, 0.0];
+    let r = build(&def, &labels, &nearly).unwrap().rotation;
+    assert!((r.transpose() * r - Matrix3::identity()).abs().max() < 1e-12);
+}

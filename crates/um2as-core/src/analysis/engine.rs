@@ -17,7 +17,7 @@
 
 use crate::angle_table::{AngleTable, Flags};
 use crate::continuity::{GIMBAL_LOCK, NEAR_LOCK, Run, Tracker, prepass};
-use crate::euler::Sequence;
+use crate::euler::{Sequence, relative_element};
 use crate::frame::{FrameError, MarkerLanes, ResolvedFrame};
 use crate::trial::Trial;
 use nalgebra::Matrix3;
@@ -262,7 +262,10 @@ impl Chunk {
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        if shared.vectors != Vectors::Portable && std::arch::is_x86_feature_detected!("avx2") {
+        if shared.vectors != Vectors::Portable
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
             #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2
             // SAFETY: `work_avx2` only needs AVX2, which the check above found.
             unsafe {
@@ -280,7 +283,7 @@ impl Chunk {
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn work_avx2(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         self.work_body(shared, mode);
     }
@@ -421,11 +424,10 @@ fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Seg
     // Frame t's B = Pᵀ·D, element by element as the bulk path computes it.
     let rotation = |t: usize| {
         Matrix3::from_fn(|row, col| match p {
-            Some(p) => {
-                p[row][t] * d[col][t]
-                    + p[3 + row][t] * d[3 + col][t]
-                    + p[6 + row][t] * d[6 + col][t]
-            }
+            Some(p) => relative_element(
+                [p[row][t], p[3 + row][t], p[6 + row][t]],
+                [d[col][t], d[3 + col][t], d[6 + col][t]],
+            ),
             None => d[3 * row + col][t],
         })
     };

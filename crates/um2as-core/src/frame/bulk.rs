@@ -16,27 +16,39 @@ pub(super) const COLLINEAR: u8 = 2;
 /// perpendicular to `p`, row-major, with a status (0, or [`COINCIDENT`] / [`COLLINEAR`] bits).
 /// Branch-free, so that a loop of it vectorises; garbage (never a panic) where the status is
 /// not 0.
+///
+/// With `w = |p|²·q − (p·q)·p` (`|p|²` times the part of `q` perpendicular to `p`), the two
+/// unit vectors are `p/|p|` and `w/|w|`, and both reciprocals come from one division:
+/// `u = 1/(|p|·|w|)`, `1/|p| = |w|·u`, `1/|w| = |p|·u` (the divider, shared by square roots
+/// and divisions, is what a vector loop of this waits on). Products by [`f64::mul_add`], one
+/// rounding each.
+///
+/// `|w|²` is of the order of `|p|⁴·|q|²`: for lengths beyond about 1e±50 it leaves the range
+/// of doubles and the status is not 0; [`super::axes_from`] then tries again at unit scale.
 #[inline(always)]
 pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -> ([f64; 9], u8) {
-    let n1 = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+    let dot = |a: [f64; 3], b: [f64; 3]| a[2].mul_add(b[2], a[1].mul_add(b[1], a[0] * b[0]));
+    let pp = dot(p, p);
+    let n1 = pp.sqrt();
     let ok1 = n1 > 0.0 && n1 < f64::INFINITY;
-    let i1 = 1.0 / n1;
-    let e1 = [p[0] * i1, p[1] * i1, p[2] * i1];
-    let d = e1[0] * q[0] + e1[1] * q[1] + e1[2] * q[2];
-    let r = [q[0] - e1[0] * d, q[1] - e1[1] * d, q[2] - e1[2] * d];
-    let qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
-    let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    let n2 = rr.sqrt();
-    // |r| > sin·|q|, compared squared (one square root fewer). Written so that NaN fails:
-    // NaN counts as collinear.
-    let ok2 = rr > COLLINEAR_SIN * COLLINEAR_SIN * qq && n2 > 0.0 && n2 < f64::INFINITY;
-    let i2 = 1.0 / n2;
-    let e2 = [r[0] * i2, r[1] * i2, r[2] * i2];
-    let (u, v) = if B == (A + 1) % 3 { (e1, e2) } else { (e2, e1) };
+    let pq = dot(p, q);
+    let w = [0, 1, 2].map(|k| pp.mul_add(q[k], -(pq * p[k])));
+    let ww = dot(w, w);
+    let nw = ww.sqrt();
+    let u = 1.0 / (n1 * nw);
+    let (i1, i2) = (nw * u, n1 * u);
+    let e1 = p.map(|x| x * i1);
+    let e2 = w.map(|x| x * i2);
+    // |r| = |w|/|p|² against sin·|q|, compared squared. Written so that NaN fails: NaN counts
+    // as collinear.
+    let ok2 = ww > (COLLINEAR_SIN * COLLINEAR_SIN) * dot(q, q) * (pp * pp)
+        && u > 0.0
+        && u < f64::INFINITY;
+    let (a, b) = if B == (A + 1) % 3 { (e1, e2) } else { (e2, e1) };
     let e3 = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
+        a[1].mul_add(b[2], -(a[2] * b[1])),
+        a[2].mul_add(b[0], -(a[0] * b[2])),
+        a[0].mul_add(b[1], -(a[1] * b[0])),
     ];
     let c = 3 - A - B;
     let mut m = [0.0; 9];
