@@ -247,10 +247,11 @@ enum Mode<'a> {
 
 impl Chunk {
     /// The chunk's work, with the bulk loops compiled for AVX-512 or AVX2 when the CPU has
-    /// them (three builds of the same source: the baseline, AVX2, AVX-512F). The same
+    /// them (three builds of the same source: the baseline, AVX2 with FMA, AVX-512F). The same
     /// operations in the same order, only in wider registers (Rust never fuses a multiply and
-    /// an add), so the result is the same to the last bit; `tests/bulk_equivalence.rs` checks
-    /// it.
+    /// an add unless the source says `mul_add`, which every build rounds once: by an FMA
+    /// instruction, or the library's `fma` in the baseline), so the result is the same to the
+    /// last bit; `tests/bulk_equivalence.rs` checks it.
     fn work(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         #[cfg(target_arch = "x86_64")]
         if shared.vectors == Vectors::Detect && std::arch::is_x86_feature_detected!("avx512f") {
@@ -266,8 +267,8 @@ impl Chunk {
             && std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("fma")
         {
-            #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2
-            // SAFETY: `work_avx2` only needs AVX2, which the check above found.
+            #[allow(unsafe_code)] // calling an AVX2 function, on a CPU that has AVX2 and FMA
+            // SAFETY: `work_avx2` only needs AVX2 and FMA, which the checks above found.
             unsafe {
                 self.work_avx2(shared, mode);
             }
