@@ -60,11 +60,13 @@ pub(super) enum Threads {
     Pool,
 }
 
-/// What every chunk's phase 1 reads.
+/// What every chunk reads.
 struct Shared<'a> {
     trial: &'a Trial,
     resolved: &'a [ResolvedFrame],
     joints: &'a [JointPlan],
+    /// The joints' signs, 3 per joint in the table's column order.
+    signs: Vec<f64>,
     vectors: Vectors,
 }
 
@@ -81,11 +83,9 @@ struct Segments {
     frame: Vec<f64>,
 }
 
-/// One joint's lanes in one chunk.
+/// One joint's lanes in one chunk (its angles are in [`Chunk::angles`]).
 #[derive(Default)]
 struct JointLanes {
-    /// φ, θ, ψ (CHUNK each): the principal solutions, then (in place) the chosen angles.
-    angles: Vec<f64>,
     lock: Vec<bool>,
     valid: Vec<bool>,
     plain: Vec<bool>,
@@ -95,7 +95,6 @@ struct JointLanes {
 impl JointLanes {
     fn new() -> Self {
         Self {
-            angles: vec![0.0; 3 * CHUNK],
             lock: vec![false; CHUNK],
             valid: vec![false; CHUNK],
             plain: vec![false; CHUNK],
@@ -107,6 +106,10 @@ impl JointLanes {
 struct Chunk {
     segments: Segments,
     joints: Vec<JointLanes>,
+    /// Per joint: φ, θ, ψ (CHUNK each), the principal solutions, then (in place) the chosen
+    /// angles; so row t of the table is element t of each of its `3 × joints` lanes, which one
+    /// gather loads.
+    angles: Vec<f64>,
 }
 
 /// Runs the analysis of `range` into `table` (with its columns and `range.len()` rows, whose
@@ -124,6 +127,7 @@ pub(super) fn run(
         trial,
         resolved,
         joints,
+        signs: joints.iter().flat_map(|p| p.signs).collect(),
         vectors,
     };
     let in_flight = match threads {
@@ -140,10 +144,8 @@ pub(super) fn run(
                 frame: Vec::with_capacity(3 * trial.markers()),
             },
             joints: (0..joints.len()).map(|_| JointLanes::new()).collect(),
+            angles: vec![0.0; 3 * CHUNK * joints.len()],
         })
-        .collect();
-    let mut by_joint: Vec<Vec<JointLanes>> = (0..joints.len())
-        .map(|_| Vec::with_capacity(chunks.len()))
         .collect();
     let j = joints.len();
     // Every cell of the rows is written below (NaN where a joint has no rotation).
@@ -183,29 +185,29 @@ pub(super) fn run(
         let rows = start - range.start - first_row;
         // Phase 1.
         for_each(threads, batch, |c| c.work(&shared, Mode::Prepare));
-        // Phase 2: each joint's lanes move out of their chunks, for a pass over them in order.
-        for c in batch.iter_mut() {
-            for (lanes, jl) in by_joint.iter_mut().zip(c.joints.drain(..)) {
-                lanes.push(jl);
-            }
-        }
+        // Phase 2: per joint, its lanes in every chunk of the batch, for a pass over them in
+        // order.
         {
-            let segments: Vec<&Segments> = batch.iter().map(|c| &c.segments).collect();
+            let mut by_joint: Vec<Vec<_>> = (0..j).map(|_| Vec::with_capacity(used)).collect();
+            for c in batch.iter_mut() {
+                let lanes = c
+                    .joints
+                    .iter_mut()
+                    .zip(c.angles.chunks_exact_mut(3 * CHUNK));
+                for (chunks, (jl, angles)) in by_joint.iter_mut().zip(lanes) {
+                    chunks.push((jl, angles, &c.segments));
+                }
+            }
             let mut work: Vec<_> = by_joint
                 .iter_mut()
                 .zip(trackers.iter_mut())
                 .zip(joints)
                 .collect();
-            for_each(threads, &mut work, |((lanes, tracker), plan)| {
-                for (jl, seg) in lanes.iter_mut().zip(&segments) {
-                    track(tracker, plan, jl, seg);
+            for_each(threads, &mut work, |((chunks, tracker), plan)| {
+                for (jl, angles, seg) in chunks.iter_mut() {
+                    track(tracker, plan, jl, angles, seg);
                 }
             });
-        }
-        for lanes in &mut by_joint {
-            for (c, jl) in batch.iter_mut().zip(lanes.drain(..)) {
-                c.joints.push(jl);
-            }
         }
         // Phase 3: each chunk's rows of the table.
         let angles = &mut table.angles[3 * j * first_row..3 * j * (first_row + rows)];
@@ -219,7 +221,7 @@ pub(super) fn run(
             )
             .collect();
         for_each(threads, &mut rows_of, |(c, (angles, flags))| {
-            c.write(joints, angles, flags);
+            c.write(&shared, angles, flags);
         });
     }
 }
@@ -306,8 +308,12 @@ impl Chunk {
         let seg = &self.segments;
         match mode {
             Mode::Prepare => {
-                for (plan, jl) in shared.joints.iter().zip(&mut self.joints) {
-                    joint_bulk(seg, plan, jl);
+                let lanes = self
+                    .joints
+                    .iter_mut()
+                    .zip(self.angles.chunks_exact_mut(3 * CHUNK));
+                for (plan, (jl, angles)) in shared.joints.iter().zip(lanes) {
+                    joint_bulk(seg, plan, jl, angles);
                 }
             }
             Mode::Fused {
@@ -315,25 +321,35 @@ impl Chunk {
                 angles,
                 flags,
             } => {
-                let work = shared.joints.iter().zip(trackers).zip(&mut self.joints);
-                for ((plan, tracker), jl) in work {
-                    joint_bulk(seg, plan, jl);
-                    track(tracker, plan, jl, seg);
+                let lanes = self
+                    .joints
+                    .iter_mut()
+                    .zip(self.angles.chunks_exact_mut(3 * CHUNK));
+                for ((plan, tracker), (jl, a)) in shared.joints.iter().zip(trackers).zip(lanes) {
+                    joint_bulk(seg, plan, jl, a);
+                    track(tracker, plan, jl, a, seg);
                 }
-                write_rows(seg, shared.joints, &self.joints, angles, flags);
+                write_rows(seg, shared, &self.joints, &self.angles, angles, flags);
             }
         }
     }
 
     /// Phase 3: this chunk's rows of the table.
-    fn write(&self, joints: &[JointPlan], angles: &mut [f64], flags: &mut [Flags]) {
-        write_rows(&self.segments, joints, &self.joints, angles, flags);
+    fn write(&self, shared: &Shared<'_>, angles: &mut [f64], flags: &mut [Flags]) {
+        write_rows(
+            &self.segments,
+            shared,
+            &self.joints,
+            &self.angles,
+            angles,
+            flags,
+        );
     }
 }
 
 /// One joint's validity, principal solutions and continuity prepass over a chunk.
 #[inline(always)]
-fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
+fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes, angles: &mut [f64]) {
     let n = seg.frames.len();
     jl.valid[..n].fill(true);
     for (t, _) in failures(seg, plan) {
@@ -343,7 +359,7 @@ fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
         return;
     }
     let d = lanes9(&seg.rotations[plan.distal], n);
-    let (phi, rest) = jl.angles.split_at_mut(CHUNK);
+    let (phi, rest) = angles.split_at_mut(CHUNK);
     let (theta, psi) = rest.split_at_mut(CHUNK);
     let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
     match plan.proximal {
@@ -365,32 +381,35 @@ fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes) {
 
 /// A chunk's rows of the table (frame-major, then joint; 3 angles per joint-frame): the
 /// chosen angles signed, and the flags (the run's bits are the table's flag bits). Row after
-/// row, in memory order, so that the table's cache lines are written whole; every joint-frame
-/// as if valid, without a branch. Then, where a joint's segments had errors, its frames
-/// without a rotation are rewritten.
+/// row, in memory order, so that the table's cache lines are written whole: row t is element
+/// t of each of the chunk's angle lanes (one strided load, a gather in the vector builds),
+/// times its sign; every joint-frame as if valid, without a branch. Then, where a joint's
+/// segments had errors, its frames without a rotation are rewritten.
 #[inline(always)]
 fn write_rows(
     seg: &Segments,
-    joints: &[JointPlan],
+    shared: &Shared<'_>,
     lanes: &[JointLanes],
+    chunk_angles: &[f64],
     angles: &mut [f64],
     flags: &mut [Flags],
 ) {
-    let (n, j) = (seg.frames.len(), joints.len());
+    let (n, j) = (seg.frames.len(), shared.joints.len());
+    let signs = &shared.signs[..3 * j];
+    let columns = &chunk_angles[..3 * j * CHUNK];
     let rows = angles
         .chunks_exact_mut(3 * j)
         .zip(flags.chunks_exact_mut(j));
     for (t, (row, row_flags)) in rows.take(n).enumerate() {
-        let cells = row.chunks_exact_mut(3).zip(row_flags);
-        for ((out, flag), (plan, jl)) in cells.zip(joints.iter().zip(lanes)) {
-            let [s0, s1, s2] = plan.signs;
-            out[0] = jl.angles[t] * s0;
-            out[1] = jl.angles[CHUNK + t] * s1;
-            out[2] = jl.angles[2 * CHUNK + t] * s2;
+        let t = t.min(CHUNK - 1); // (t < n ≤ CHUNK: lets the compiler drop the bounds checks)
+        for ((out, column), sign) in row.iter_mut().zip(columns.chunks_exact(CHUNK)).zip(signs) {
+            *out = column[t] * sign;
+        }
+        for (flag, jl) in row_flags.iter_mut().zip(lanes) {
             *flag = Flags(jl.bits[t] & (GIMBAL_LOCK | NEAR_LOCK));
         }
     }
-    for (jn, plan) in joints.iter().enumerate() {
+    for (jn, plan) in shared.joints.iter().enumerate() {
         for (t, e) in failures(seg, plan) {
             let at = t * j + jn;
             angles[3 * at..3 * at + 3].fill(f64::NAN);
@@ -418,7 +437,13 @@ fn lanes9(rotations: &[f64], n: usize) -> [&[f64]; 9] {
 }
 
 /// Phase 2 for one joint in one chunk: the continuity choice, frame after frame.
-fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Segments) {
+fn track(
+    tracker: &mut Tracker,
+    plan: &JointPlan,
+    jl: &mut JointLanes,
+    angles: &mut [f64],
+    seg: &Segments,
+) {
     let n = seg.frames.len();
     let d = lanes9(&seg.rotations[plan.distal], n);
     let p = plan.proximal.map(|p| lanes9(&seg.rotations[p], n));
@@ -432,7 +457,7 @@ fn track(tracker: &mut Tracker, plan: &JointPlan, jl: &mut JointLanes, seg: &Seg
             None => d[3 * row + col][t],
         })
     };
-    let (c_phi, rest) = jl.angles.split_at_mut(CHUNK);
+    let (c_phi, rest) = angles.split_at_mut(CHUNK);
     let (c_theta, c_psi) = rest.split_at_mut(CHUNK);
     if !plan.full {
         for t in 0..n {
