@@ -400,8 +400,8 @@ fn write_rows(
     let rows = angles
         .chunks_exact_mut(3 * j)
         .zip(flags.chunks_exact_mut(j));
+    assert!(n <= CHUNK);
     for (t, (row, row_flags)) in rows.take(n).enumerate() {
-        let t = t.min(CHUNK - 1); // (t < n ≤ CHUNK: lets the compiler drop the bounds checks)
         for ((out, column), sign) in row.iter_mut().zip(columns.chunks_exact(CHUNK)).zip(signs) {
             *out = column[t] * sign;
         }
