@@ -25,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 mod bulk;
 pub use bulk::MarkerLanes;
+pub(crate) use bulk::{Ahead, BLOCK};
 
 /// How a segment's frame is built from markers (marker labels, resolved against a trial).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

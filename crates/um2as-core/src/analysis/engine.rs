@@ -9,7 +9,9 @@
 //!
 //! On one thread the phases are fused per chunk instead: each joint in turn goes from its
 //! decomposition through its continuity choice while its buffers are in the cache, then the
-//! chunk's rows are written, row after row (same operations, same order).
+//! chunk's rows are written, row after row (same operations, same order). Meanwhile the next
+//! chunk's marker rows are prefetched, a few cache lines per block of segment lanes and per
+//! row (`frame::bulk::Ahead`), so that reading them overlaps this chunk's arithmetic.
 //!
 //! Phases 1 and 3 are independent across chunks and phase 2 across joints, so each may run in
 //! parallel (rayon); the operations and their order do not depend on that, so the result is
@@ -18,7 +20,7 @@
 use crate::angle_table::{AngleTable, Flags};
 use crate::continuity::{GIMBAL_LOCK, NEAR_LOCK, Run, Tracker, prepass};
 use crate::euler::{Sequence, relative_element};
-use crate::frame::{FrameError, MarkerLanes, ResolvedFrame};
+use crate::frame::{Ahead, BLOCK, FrameError, MarkerLanes, ResolvedFrame};
 use crate::trial::Trial;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
@@ -163,6 +165,7 @@ pub(super) fn run(
                     trackers: &mut *trackers,
                     angles: &mut table.angles[3 * j * rows.start..3 * j * rows.end],
                     flags: &mut table.flags[j * rows.start..j * rows.end],
+                    prefetched: start > range.start,
                 },
             );
             start = end;
@@ -244,6 +247,8 @@ enum Mode<'a> {
         trackers: &'a mut [Tracker],
         angles: &'a mut [f64],
         flags: &'a mut [Flags],
+        /// The chunk's rows were prefetched while the one before it was worked on.
+        prefetched: bool,
     },
 }
 
@@ -296,13 +301,34 @@ impl Chunk {
     #[inline(always)]
     fn work_body(&mut self, shared: &Shared<'_>, mode: Mode<'_>) {
         let seg = &mut self.segments;
-        seg.lanes.load(shared.trial.positions(), seg.frames.clone());
+        let positions = shared.trial.positions();
+        // On one thread, the next chunk's rows are prefetched during this chunk's segments and
+        // rows (a few cache lines per block of lanes and per row), so that reading them from
+        // memory overlaps this chunk's arithmetic; the first chunk's are read first, in order.
+        // (With threads, the chunks in flight are not in order on one core: each is read first.)
+        let mut ahead = Ahead::default();
+        match &mode {
+            Mode::Fused { prefetched, .. } => {
+                if *prefetched {
+                    seg.lanes.load_cached(positions, seg.frames.clone());
+                } else {
+                    seg.lanes.load(positions, seg.frames.clone());
+                }
+                let w = 3 * shared.trial.markers();
+                let next = (seg.frames.end * w).min(positions.len())
+                    ..((seg.frames.end + CHUNK) * w).min(positions.len());
+                let steps = shared.resolved.len() * CHUNK.div_ceil(BLOCK) + CHUNK;
+                ahead = Ahead::new(&positions[next], steps);
+            }
+            Mode::Prepare => seg.lanes.load(positions, seg.frames.clone()),
+        }
         for (s, r) in shared.resolved.iter().enumerate() {
             r.build_rotations_into(
                 &mut seg.lanes,
                 &mut seg.rotations[s],
                 &mut seg.failures[s],
                 &mut seg.frame,
+                &mut ahead,
             );
         }
         let seg = &self.segments;
@@ -320,6 +346,7 @@ impl Chunk {
                 trackers,
                 angles,
                 flags,
+                ..
             } => {
                 let lanes = self
                     .joints
@@ -329,7 +356,15 @@ impl Chunk {
                     joint_bulk(seg, plan, jl, a);
                     track(tracker, plan, jl, a, seg);
                 }
-                write_rows(seg, shared, &self.joints, &self.angles, angles, flags);
+                write_rows(
+                    seg,
+                    shared,
+                    &self.joints,
+                    &self.angles,
+                    angles,
+                    flags,
+                    &mut ahead,
+                );
             }
         }
     }
@@ -343,6 +378,7 @@ impl Chunk {
             &self.angles,
             angles,
             flags,
+            &mut Ahead::default(),
         );
     }
 }
@@ -393,6 +429,7 @@ fn write_rows(
     chunk_angles: &[f64],
     angles: &mut [f64],
     flags: &mut [Flags],
+    ahead: &mut Ahead<'_>,
 ) {
     let (n, j) = (seg.frames.len(), shared.joints.len());
     let signs = &shared.signs[..3 * j];
@@ -408,6 +445,7 @@ fn write_rows(
         for (flag, jl) in row_flags.iter_mut().zip(lanes) {
             *flag = Flags(jl.bits[t] & (GIMBAL_LOCK | NEAR_LOCK));
         }
+        ahead.step();
     }
     for (jn, plan) in shared.joints.iter().enumerate() {
         for (t, e) in failures(seg, plan) {

@@ -100,8 +100,7 @@ impl MarkerLanes {
     /// When there are more frames than the capacity, or `positions` does not hold them.
     #[inline(always)]
     pub fn load(&mut self, positions: &[f64], frames: Range<usize>) {
-        let (m, n) = (self.markers, frames.len());
-        assert!(n <= self.capacity);
+        let m = self.markers;
         let rows = &positions[frames.start * 3 * m..frames.end * 3 * m];
         // One read of every cache line of the rows first, in memory order: the hardware
         // prefetcher streams that in at full bandwidth. Without it, the transposition's
@@ -111,6 +110,15 @@ impl MarkerLanes {
             .step_by(8)
             .fold(0_u64, |acc, x| acc ^ x.to_bits());
         std::hint::black_box(touched);
+        self.load_cached(positions, frames);
+    }
+
+    /// [`MarkerLanes::load`] of rows already in the cache (an [`Ahead`] prefetched them).
+    #[inline(always)]
+    pub(crate) fn load_cached(&mut self, positions: &[f64], frames: Range<usize>) {
+        let (m, n) = (self.markers, frames.len());
+        assert!(n <= self.capacity);
+        let rows = &positions[frames.start * 3 * m..frames.end * 3 * m];
         for (k, lane) in self.data.chunks_exact_mut(self.capacity).enumerate() {
             for (d, row) in lane[..n].iter_mut().zip(rows.chunks_exact(3 * m)) {
                 *d = row[k];
@@ -252,7 +260,13 @@ impl ResolvedFrame {
         assert!(n <= errors.len());
         errors[..n].fill(None);
         let mut failures = Vec::new();
-        self.build_rotations_into(lanes, rotations, &mut failures, frame);
+        self.build_rotations_into(
+            lanes,
+            rotations,
+            &mut failures,
+            frame,
+            &mut Ahead::default(),
+        );
         for &(t, e) in &failures {
             errors[t] = Some(e);
         }
@@ -269,6 +283,7 @@ impl ResolvedFrame {
         rotations: &mut [f64],
         failures: &mut Vec<(usize, FrameError)>,
         frame: &mut Vec<f64>,
+        ahead: &mut Ahead<'_>,
     ) {
         failures.clear();
         let n = lanes.frames.len();
@@ -310,12 +325,12 @@ impl ResolvedFrame {
         let q = [&qx[..n], &qy[..n], &qz[..n]];
         let (rot, s) = (&mut rotations[..9 * stride], &mut status[..n]);
         match (primary.0.index(), secondary.0.index()) {
-            (0, 1) => lanes_of::<0, 1>(p, q, rot, stride, s),
-            (0, 2) => lanes_of::<0, 2>(p, q, rot, stride, s),
-            (1, 0) => lanes_of::<1, 0>(p, q, rot, stride, s),
-            (1, 2) => lanes_of::<1, 2>(p, q, rot, stride, s),
-            (2, 0) => lanes_of::<2, 0>(p, q, rot, stride, s),
-            _ => lanes_of::<2, 1>(p, q, rot, stride, s),
+            (0, 1) => lanes_of::<0, 1>(p, q, rot, stride, s, ahead),
+            (0, 2) => lanes_of::<0, 2>(p, q, rot, stride, s, ahead),
+            (1, 0) => lanes_of::<1, 0>(p, q, rot, stride, s, ahead),
+            (1, 2) => lanes_of::<1, 2>(p, q, rot, stride, s, ahead),
+            (2, 0) => lanes_of::<2, 0>(p, q, rot, stride, s, ahead),
+            _ => lanes_of::<2, 1>(p, q, rot, stride, s, ahead),
         }
         // An origin marker used by no axis must still be present, as in the one-frame path.
         let axis_markers = [&primary.1, &primary.2, &secondary.1, &secondary.2];
@@ -352,6 +367,7 @@ fn lanes_of<const A: usize, const B: usize>(
     rot: &mut [f64],
     stride: usize,
     status: &mut [u8],
+    ahead: &mut Ahead<'_>,
 ) {
     let n = status.len();
     let (p0, p1, p2) = (&p[0][..n], &p[1][..n], &p[2][..n]);
@@ -376,6 +392,7 @@ fn lanes_of<const A: usize, const B: usize>(
             o[t0..t0 + BLOCK].copy_from_slice(m);
         }
         status[t0..t0 + BLOCK].copy_from_slice(&st);
+        ahead.step();
     }
     if full < n {
         let w = n - full;
@@ -391,8 +408,53 @@ fn lanes_of<const A: usize, const B: usize>(
     }
 }
 
+/// The rows of the frames an analysis loads next, prefetched into the (level 2) cache a few
+/// lines per [`Ahead::step`]: once per block of [`lanes_of`], and once per row the analysis
+/// writes. So reading them from memory overlaps the arithmetic of this chunk, where it would
+/// stall the next chunk's load (a quarter of the time on one thread, measured).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Ahead<'a> {
+    rows: &'a [f64],
+    /// Values (not lines) already prefetched.
+    done: usize,
+    /// Cache lines per step.
+    lines: usize,
+}
+
+impl<'a> Ahead<'a> {
+    /// `rows` spread over `steps` steps.
+    pub(crate) fn new(rows: &'a [f64], steps: usize) -> Self {
+        let lines = rows.len().div_ceil(8);
+        Self {
+            rows,
+            done: 0,
+            lines: lines.div_ceil(steps.max(1)),
+        }
+    }
+
+    /// Prefetches the next few lines (nothing once all are, or for [`Ahead::default`]).
+    #[inline(always)]
+    pub(crate) fn step(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        for _ in 0..self.lines {
+            let Some(x) = self.rows.get(self.done) else {
+                return;
+            };
+            #[allow(unsafe_code)] // a prefetch hint of an element of a slice
+            // SAFETY: `_mm_prefetch` only hints the cache (it never faults), here at an
+            // element of a live slice; SSE, which it needs, is in x86-64's baseline.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T1 }>(
+                    std::ptr::from_ref(x).cast(),
+                );
+            }
+            self.done += 8;
+        }
+    }
+}
+
 /// Lanes in a block of [`lanes_of`].
-const BLOCK: usize = 8;
+pub(crate) const BLOCK: usize = 8;
 
 /// The kernel on one block of lanes of [`lanes_of`]: `inp` is p then q `[component][lane]`;
 /// gives the rotations `[element][lane]` and the statuses.
