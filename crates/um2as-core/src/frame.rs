@@ -396,12 +396,14 @@ pub fn axes_from(
     };
     let (p, q) = ([p.x, p.y, p.z], [q.x, q.y, q.z]);
     let (mut m, mut status) = kernel(p, q);
-    let largest = p.iter().chain(&q).fold(0.0_f64, |m, v| m.max(v.abs()));
-    if status != 0 && largest > 0.0 && largest.is_finite() {
+    if status != 0 {
         // Lengths far from 1 (beyond about 1e±50) leave the kernel's range: again at unit
-        // scale, by a power of two (exact: the same directions).
-        let s = 2f64.powi((-largest.log2().floor()).clamp(-1000.0, 1000.0) as i32);
-        (m, status) = kernel(p.map(|v| v * s), q.map(|v| v * s));
+        // scale, by a power of two (exact: the same directions). Only for frames that failed.
+        let largest = p.iter().chain(&q).fold(0.0_f64, |m, v| m.max(v.abs()));
+        if largest > 0.0 && largest.is_finite() {
+            let s = 2f64.powi((-largest.log2().floor()).clamp(-1000.0, 1000.0) as i32);
+            (m, status) = kernel(p.map(|v| v * s), q.map(|v| v * s));
+        }
     }
     if status & bulk::COINCIDENT != 0 {
         Err(FrameError::Coincident)
