@@ -451,9 +451,13 @@ struct Product<'a>([(&'a [f64], &'a [f64]); 3]);
 /// both compute it so, for the same bits.
 ///
 /// ```
-/// use um2as_core::euler::relative_element;
-/// // Columns 0 of P and D, both the x axis: the (0, 0) element of Pᵀ·D is 1.
-/// assert_eq!(relative_element([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]), 1.0);
+/// use um2as_core::euler::{EulerAngles, Sequence, relative_element};
+/// let p = Sequence::ZXY.matrix(EulerAngles::new(0.3, -0.2, 0.1));
+/// let d = Sequence::ZXY.matrix(EulerAngles::new(-0.5, 0.4, 0.7));
+/// let b = p.transpose() * d;
+/// let (r, c) = (2, 1);
+/// let e = relative_element(p.column(r).into(), d.column(c).into());
+/// assert!((e - b[(r, c)]).abs() < 1e-15);
 /// ```
 #[inline(always)]
 pub fn relative_element(p: [f64; 3], d: [f64; 3]) -> f64 {
