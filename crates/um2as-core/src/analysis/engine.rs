@@ -20,7 +20,9 @@
 use crate::angle_table::{AngleTable, Flags};
 use crate::continuity::{GIMBAL_LOCK, NEAR_LOCK, Run, Tracker, prepass};
 use crate::euler::{Sequence, relative_element};
-use crate::frame::{Ahead, BLOCK, FrameError, MarkerLanes, ResolvedFrame};
+use crate::frame::{
+    Ahead, BLOCK, FrameError, LINE, MarkerLanes, ResolvedFrame, aligned, aligned_mut, lane_stride,
+};
 use crate::trial::Trial;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
@@ -29,6 +31,11 @@ use std::ops::Range;
 /// Frames per chunk: a chunk's buffers (about 0.7 MB for the whole-body model) stay in a
 /// core's L2 cache.
 const CHUNK: usize = 256;
+
+/// Values from one frame lane of a chunk's buffers to the next: a little more than [`CHUNK`]
+/// (see [`lane_stride`]: a power-of-two distance maps every lane's lines at one frame to the
+/// same few sets of the level 1 cache).
+const LANE: usize = lane_stride(CHUNK);
 
 /// A joint, resolved against the trial (its tracker, the one mutable part, is kept apart).
 pub(super) struct JointPlan {
@@ -75,7 +82,7 @@ struct Shared<'a> {
 /// One chunk's segment buffers (phase 1 writes them, phase 2 reads them at gimbal lock).
 struct Segments {
     frames: Range<usize>,
-    /// Per segment: 9 elements × CHUNK frames, row-major elements.
+    /// Per segment: 9 element lanes [`LANE`] apart (CHUNK frames each), row-major elements.
     rotations: Vec<Vec<f64>>,
     /// Per segment: the frames that could not be built, and why, in frame order (usually
     /// none).
@@ -140,13 +147,13 @@ pub(super) fn run(
         .map(|_| Chunk {
             segments: Segments {
                 frames: 0..0,
-                rotations: vec![vec![0.0; 9 * CHUNK]; resolved.len()],
+                rotations: vec![vec![0.0; 9 * LANE + LINE]; resolved.len()],
                 failures: vec![Vec::new(); resolved.len()],
                 lanes: MarkerLanes::new(trial.markers(), CHUNK),
                 frame: Vec::with_capacity(3 * trial.markers()),
             },
             joints: (0..joints.len()).map(|_| JointLanes::new()).collect(),
-            angles: vec![0.0; 3 * CHUNK * joints.len()],
+            angles: vec![0.0; 3 * LANE * joints.len() + LINE],
         })
         .collect();
     let j = joints.len();
@@ -196,7 +203,7 @@ pub(super) fn run(
                 let lanes = c
                     .joints
                     .iter_mut()
-                    .zip(c.angles.chunks_exact_mut(3 * CHUNK));
+                    .zip(aligned_mut(&mut c.angles).chunks_exact_mut(3 * LANE));
                 for (chunks, (jl, angles)) in by_joint.iter_mut().zip(lanes) {
                     chunks.push((jl, angles, &c.segments));
                 }
@@ -325,7 +332,7 @@ impl Chunk {
         for (s, r) in shared.resolved.iter().enumerate() {
             r.build_rotations_into(
                 &mut seg.lanes,
-                &mut seg.rotations[s],
+                &mut aligned_mut(&mut seg.rotations[s])[..9 * LANE],
                 &mut seg.failures[s],
                 &mut seg.frame,
                 &mut ahead,
@@ -337,7 +344,7 @@ impl Chunk {
                 let lanes = self
                     .joints
                     .iter_mut()
-                    .zip(self.angles.chunks_exact_mut(3 * CHUNK));
+                    .zip(aligned_mut(&mut self.angles).chunks_exact_mut(3 * LANE));
                 for (plan, (jl, angles)) in shared.joints.iter().zip(lanes) {
                     joint_bulk(seg, plan, jl, angles);
                 }
@@ -351,7 +358,7 @@ impl Chunk {
                 let lanes = self
                     .joints
                     .iter_mut()
-                    .zip(self.angles.chunks_exact_mut(3 * CHUNK));
+                    .zip(aligned_mut(&mut self.angles).chunks_exact_mut(3 * LANE));
                 for ((plan, tracker), (jl, a)) in shared.joints.iter().zip(trackers).zip(lanes) {
                     joint_bulk(seg, plan, jl, a);
                     track(tracker, plan, jl, a, seg);
@@ -395,8 +402,8 @@ fn joint_bulk(seg: &Segments, plan: &JointPlan, jl: &mut JointLanes, angles: &mu
         return;
     }
     let d = lanes9(&seg.rotations[plan.distal], n);
-    let (phi, rest) = angles.split_at_mut(CHUNK);
-    let (theta, psi) = rest.split_at_mut(CHUNK);
+    let (phi, rest) = angles.split_at_mut(LANE);
+    let (theta, psi) = rest.split_at_mut(LANE);
     let (out, lock) = ([&mut *phi, &mut *theta, &mut *psi], &mut jl.lock[..n]);
     match plan.proximal {
         Some(p) => {
@@ -433,13 +440,13 @@ fn write_rows(
 ) {
     let (n, j) = (seg.frames.len(), shared.joints.len());
     let signs = &shared.signs[..3 * j];
-    let columns = &chunk_angles[..3 * j * CHUNK];
+    let columns = &aligned(chunk_angles)[..3 * j * LANE];
     let rows = angles
         .chunks_exact_mut(3 * j)
         .zip(flags.chunks_exact_mut(j));
     assert!(n <= CHUNK);
     for (t, (row, row_flags)) in rows.take(n).enumerate() {
-        for ((out, column), sign) in row.iter_mut().zip(columns.chunks_exact(CHUNK)).zip(signs) {
+        for ((out, column), sign) in row.iter_mut().zip(columns.chunks_exact(LANE)).zip(signs) {
             *out = column[t] * sign;
         }
         for (flag, jl) in row_flags.iter_mut().zip(lanes) {
@@ -471,7 +478,8 @@ fn failures<'a>(
 /// The nine element lanes of a segment's rotations, `n` frames each.
 #[inline(always)]
 fn lanes9(rotations: &[f64], n: usize) -> [&[f64]; 9] {
-    std::array::from_fn(|e| &rotations[e * CHUNK..][..n])
+    let rotations = aligned(rotations);
+    std::array::from_fn(|e| &rotations[e * LANE..][..n])
 }
 
 /// Phase 2 for one joint in one chunk: the continuity choice, frame after frame.
@@ -495,8 +503,8 @@ fn track(
             None => d[3 * row + col][t],
         })
     };
-    let (c_phi, rest) = angles.split_at_mut(CHUNK);
-    let (c_theta, c_psi) = rest.split_at_mut(CHUNK);
+    let (c_phi, rest) = angles.split_at_mut(LANE);
+    let (c_theta, c_psi) = rest.split_at_mut(LANE);
     if !plan.full {
         for t in 0..n {
             if !jl.valid[t] {

@@ -65,10 +65,13 @@ pub(super) fn kernel<const A: usize, const B: usize>(p: [f64; 3], q: [f64; 3]) -
 /// with the space [`ResolvedFrame::build_rotations`] works in; allocated once and reused.
 #[derive(Clone, Debug)]
 pub struct MarkerLanes {
-    /// `[marker][xyz][lane]`, `3 × markers × capacity` values.
+    /// `[marker][xyz][lane]`, `3 × markers × stride` values from its first cache line (see
+    /// [`aligned`]).
     data: Vec<f64>,
     markers: usize,
     capacity: usize,
+    /// Values from one lane to the next: [`lane_stride`] of the capacity.
+    stride: usize,
     /// First frame and number of frames loaded.
     frames: Range<usize>,
     /// Primary and secondary vectors `[component][lane]`, then a mean's workspace.
@@ -79,10 +82,12 @@ pub struct MarkerLanes {
 impl MarkerLanes {
     /// Space for up to `capacity` frames of `markers` markers.
     pub fn new(markers: usize, capacity: usize) -> Self {
+        let stride = lane_stride(capacity);
         Self {
-            data: vec![0.0; 3 * markers * capacity],
+            data: vec![0.0; 3 * markers * stride + LINE],
             markers,
             capacity,
+            stride,
             frames: 0..0,
             vectors: std::array::from_fn(|_| vec![0.0; capacity]),
             status: vec![0; capacity],
@@ -119,24 +124,47 @@ impl MarkerLanes {
         let (m, n) = (self.markers, frames.len());
         assert!(n <= self.capacity);
         let rows = &positions[frames.start * 3 * m..frames.end * 3 * m];
-        for (k, lane) in self.data.chunks_exact_mut(self.capacity).enumerate() {
-            for (d, row) in lane[..n].iter_mut().zip(rows.chunks_exact(3 * m)) {
-                *d = row[k];
-            }
-        }
+        super::transpose::rows_to_lanes(rows, 3 * m, aligned_mut(&mut self.data), self.stride);
         self.frames = frames;
     }
 
     /// One coordinate of one marker over the loaded frames.
     fn lane(&self, marker: usize, c: usize) -> &[f64] {
-        &self.data[(3 * marker + c) * self.capacity..][..self.frames.len()]
+        &aligned(&self.data)[(3 * marker + c) * self.stride..][..self.frames.len()]
     }
 
     /// One frame as `[marker][xyz]`, for the one-frame path.
     fn frame_into(&self, t: usize, out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..3 * self.markers).map(|k| self.data[k * self.capacity + t]));
+        let data = aligned(&self.data);
+        out.extend((0..3 * self.markers).map(|k| data[k * self.stride + t]));
     }
+}
+
+/// The distance, in values, between consecutive lanes of `capacity` values: whole cache lines
+/// and one line more. A power-of-two distance (256 frames: 2 KiB) would put the lines of every
+/// lane at one frame into the same two sets of the level 1 cache, which holds 12 lines per
+/// set, so that a pass over 66 lanes evicts its own lines (the padding: +6 % on one thread).
+pub(crate) const fn lane_stride(capacity: usize) -> usize {
+    capacity.next_multiple_of(8) + 8
+}
+
+/// Values in a cache line.
+pub(crate) const LINE: usize = 8;
+
+/// `values` from its first element at the start of a cache line (at most [`LINE`] − 1 in), so
+/// that a lane's blocks of 8 are whole lines: a buffer holds [`LINE`] values more than its
+/// lanes need. (Where it starts depends on the allocation; the values never do.)
+#[inline(always)]
+pub(crate) fn aligned(values: &[f64]) -> &[f64] {
+    &values[values.as_ptr().align_offset(64).min(values.len())..]
+}
+
+/// [`aligned`], mutable.
+#[inline(always)]
+pub(crate) fn aligned_mut(values: &mut [f64]) -> &mut [f64] {
+    let at = values.as_ptr().align_offset(64).min(values.len());
+    &mut values[at..]
 }
 
 /// `out[t]` = the mean of coordinate `c` of `markers` over the loaded frames, summed in their
