@@ -48,7 +48,9 @@ fn scalar(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn tiles_avx512(rows: &[f64], width: usize, lanes: &mut [f64], stride: usize) {
-    use std::arch::x86_64::{__m512d, _mm512_maskz_loadu_pd, _mm512_storeu_pd};
+    use std::arch::x86_64::{
+        __m512d, _MM_HINT_T0, _mm_prefetch, _mm512_maskz_loadu_pd, _mm512_storeu_pd,
+    };
     let n = rows.len() / width;
     let full = n - n % 8;
     for t0 in (0..full).step_by(8) {
@@ -65,8 +67,16 @@ fn tiles_avx512(rows: &[f64], width: usize, lanes: &mut [f64], stride: usize) {
             // SAFETY: the asserts above: the `count` unmasked elements from each
             // `start + i·width` are in `rows` (masked-out elements are not read and cannot
             // fault), and each `(k0 + v)·stride + t0 ..+ 8` with `v < count` is in `lanes`.
+            // The prefetched addresses are elements of `rows` too (row t0 + 15 exists), and a
+            // prefetch never faults.
             unsafe {
                 let src = rows.as_ptr().add(start);
+                // The same tile of the next 8 rows into the level 1 cache (+2 %, measured).
+                if t0 + 16 <= n {
+                    for i in 8..16 {
+                        _mm_prefetch::<_MM_HINT_T0>(src.add(i * width).cast());
+                    }
+                }
                 let r: [__m512d; 8] =
                     std::array::from_fn(|i| _mm512_maskz_loadu_pd(mask, src.add(i * width)));
                 for (v, c) in transpose8(r).iter().take(count).enumerate() {
