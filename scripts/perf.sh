@@ -128,7 +128,7 @@ In-memory figures come from \`cargo bench -p um2as-app --bench cli_pipeline\` (m
 calibration: median of 101), single thread unless the row says otherwise. Reference figures are the issue's, measured on this
 machine class; "ratio" is um2as ÷ reference (higher is better; for times, reference ÷ um2as).
 A "fresh table" run allocates the angle table and the system maps its pages in as the analysis
-first writes them (on 1 M frames of the thesis model, 192 MB: about a sixth of the time); a
+first writes them (on 1 M frames of the thesis model, 192 MB: a quarter of the time or more on this VM, whose host takes back freed memory); a
 "reused table" run writes into the table of the previous run (\`analyse_into\`), as an app
 re-analysing a trial or a batch going trial after trial can.
 
