@@ -82,7 +82,8 @@ struct Shared<'a> {
 /// One chunk's segment buffers (phase 1 writes them, phase 2 reads them at gimbal lock).
 struct Segments {
     frames: Range<usize>,
-    /// Per segment: 9 element lanes [`LANE`] apart (CHUNK frames each), row-major elements.
+    /// Per segment: 9 element lanes [`LANE`] apart (CHUNK frames each), row-major elements,
+    /// from the buffer's first cache line (`aligned`).
     rotations: Vec<Vec<f64>>,
     /// Per segment: the frames that could not be built, and why, in frame order (usually
     /// none).
@@ -115,7 +116,8 @@ impl JointLanes {
 struct Chunk {
     segments: Segments,
     joints: Vec<JointLanes>,
-    /// Per joint: φ, θ, ψ (CHUNK each), the principal solutions, then (in place) the chosen
+    /// From its first cache line (`aligned`), per joint: φ, θ, ψ ([`LANE`] apart, CHUNK frames
+    /// each), the principal solutions, then (in place) the chosen
     /// angles; so row t of the table is element t of each of its `3 × joints` lanes, which one
     /// gather loads.
     angles: Vec<f64>,
