@@ -457,6 +457,7 @@ struct Product<'a>([(&'a [f64], &'a [f64]); 3]);
 /// let b = p.transpose() * d;
 /// let (r, c) = (2, 1);
 /// let e = relative_element(p.column(r).into(), d.column(c).into());
+/// // nalgebra's product rounds each term, `relative_element` fuses them: equal to an ulp or so.
 /// assert!((e - b[(r, c)]).abs() < 1e-15);
 /// ```
 #[inline(always)]

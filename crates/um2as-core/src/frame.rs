@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 mod bulk;
 mod transpose;
 pub use bulk::MarkerLanes;
-pub(crate) use bulk::{Ahead, BLOCK, LINE, aligned, aligned_mut, lane_stride};
+pub(crate) use bulk::{Ahead, BLOCK, aligned, aligned_mut, lane_buffer, lane_stride};
 
 /// How a segment's frame is built from markers (marker labels, resolved against a trial).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

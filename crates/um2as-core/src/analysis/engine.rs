@@ -21,7 +21,8 @@ use crate::angle_table::{AngleTable, Flags};
 use crate::continuity::{GIMBAL_LOCK, NEAR_LOCK, Run, Tracker, prepass};
 use crate::euler::{Sequence, relative_element};
 use crate::frame::{
-    Ahead, BLOCK, FrameError, LINE, MarkerLanes, ResolvedFrame, aligned, aligned_mut, lane_stride,
+    Ahead, BLOCK, FrameError, MarkerLanes, ResolvedFrame, aligned, aligned_mut, lane_buffer,
+    lane_stride,
 };
 use crate::trial::Trial;
 use nalgebra::Matrix3;
@@ -149,13 +150,13 @@ pub(super) fn run(
         .map(|_| Chunk {
             segments: Segments {
                 frames: 0..0,
-                rotations: vec![vec![0.0; 9 * LANE + LINE]; resolved.len()],
+                rotations: (0..resolved.len()).map(|_| lane_buffer(9 * LANE)).collect(),
                 failures: vec![Vec::new(); resolved.len()],
                 lanes: MarkerLanes::new(trial.markers(), CHUNK),
                 frame: Vec::with_capacity(3 * trial.markers()),
             },
             joints: (0..joints.len()).map(|_| JointLanes::new()).collect(),
-            angles: vec![0.0; 3 * LANE * joints.len() + LINE],
+            angles: lane_buffer(3 * LANE * joints.len()),
         })
         .collect();
     let j = joints.len();

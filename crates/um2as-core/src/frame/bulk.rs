@@ -84,7 +84,7 @@ impl MarkerLanes {
     pub fn new(markers: usize, capacity: usize) -> Self {
         let stride = lane_stride(capacity);
         Self {
-            data: vec![0.0; 3 * markers * stride + LINE],
+            data: lane_buffer(3 * markers * stride),
             markers,
             capacity,
             stride,
@@ -146,25 +146,40 @@ impl MarkerLanes {
 /// lane at one frame into the same two sets of the level 1 cache, which holds 12 lines per
 /// set, so that a pass over 66 lanes evicts its own lines (the padding: +6 % on one thread).
 pub(crate) const fn lane_stride(capacity: usize) -> usize {
-    capacity.next_multiple_of(8) + 8
+    capacity.next_multiple_of(LINE) + LINE
 }
 
 /// Values in a cache line.
-pub(crate) const LINE: usize = 8;
+const LINE: usize = 8;
+
+/// A zeroed buffer for `values` values in lanes, with the [`LINE`] values more that [`aligned`]
+/// needs to start them on a cache line.
+pub(crate) fn lane_buffer(values: usize) -> Vec<f64> {
+    vec![0.0; values + LINE]
+}
 
 /// `values` from its first element at the start of a cache line (at most [`LINE`] − 1 in), so
 /// that a lane's blocks of 8 are whole lines: a buffer holds [`LINE`] values more than its
 /// lanes need. (Where it starts depends on the allocation; the values never do.)
 #[inline(always)]
 pub(crate) fn aligned(values: &[f64]) -> &[f64] {
-    &values[values.as_ptr().align_offset(64).min(values.len())..]
+    &values[line_offset(values)..]
 }
 
 /// [`aligned`], mutable.
 #[inline(always)]
 pub(crate) fn aligned_mut(values: &mut [f64]) -> &mut [f64] {
-    let at = values.as_ptr().align_offset(64).min(values.len());
+    let at = line_offset(values);
     &mut values[at..]
+}
+
+/// Values from the start of `values` to its first cache line (at most all of them).
+#[inline(always)]
+fn line_offset(values: &[f64]) -> usize {
+    values
+        .as_ptr()
+        .align_offset(LINE * size_of::<f64>())
+        .min(values.len())
 }
 
 /// `out[t]` = the mean of coordinate `c` of `markers` over the loaded frames, summed in their
