@@ -61,6 +61,7 @@ c3d=$(value c3d_read "$B")
 write=$(value angles_csv_write "$B")
 angle_mb=$(value angles_csv_bytes "$B")
 tri=$(value triangulation "$B")
+tri_re=$(value triangulation_reused "$B")
 calib=$(value calibration_8 "$B")
 markers=$(value markers "$B")
 trial_bytes=$(value trial_bytes "$WORK/gen.txt")
@@ -150,6 +151,7 @@ re-analysing a trial or a batch going trial after trial can.
 | C3D read (\`io::c3d::parse\`) | $(f "%.1f" "$c3d") M marker-frames/s | ≥ 20 | $(ok "$c3d >= 20") | ezc3d 1.3 M | $(f "%.1f" "$c3d / 1.3") |
 | angle CSV write (\`io::angles_csv::write\`) | $(f "%.0f" "$write") MB/s | ≥ 200 | $(ok "$write >= 200") | | |
 | 2-camera triangulation (\`reconstruct::reconstruct\`) | $(f "%.2f" "$tri") M marker-frames/s | ≥ 30 | $(ok "$tri >= 30") | numpy 7 M | $(f "%.2f" "$tri / 7") |
+| the same into a reused output (\`reconstruct::reconstruct_into\`) | $(f "%.2f" "$tri_re") M marker-frames/s | ≥ 30 | $(ok "$tri_re >= 30") | numpy 7 M | $(f "%.2f" "$tri_re / 7") |
 | 8-camera calibration, 27 points each (\`dlt::calibrate\`) | $(f "%.3f" "$calib") ms | < 1 ms | $(ok "$calib < 1") | | |
 
 ### References measured in the same run

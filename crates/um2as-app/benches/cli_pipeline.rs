@@ -25,7 +25,7 @@ use um2as_core::angle_table::AngleTable;
 use um2as_core::dlt::{self, ControlPoint};
 use um2as_core::io::{angles_csv, c3d, csv_markers, tdc, trc};
 use um2as_core::model::{BodyModel, builtin};
-use um2as_core::reconstruct::reconstruct;
+use um2as_core::reconstruct::{reconstruct, reconstruct_into};
 use um2as_core::trial::Trial;
 use um2as_genmark::cameras::{self, Imaging, Rig};
 use um2as_genmark::rng::Rng;
@@ -308,6 +308,17 @@ fn triangulation(trial: &Trial, runs: usize, marker_frames: f64) {
         marker_frames / d.as_secs_f64() / 1e6,
         "M marker-frames/s",
         "2-camera triangulation (reconstruct, 1 thread)",
+    );
+    let mut rec = reconstruct(&cameras, &views, trial.unit()).expect("two consistent views");
+    let d = median(runs, || {
+        reconstruct_into(&cameras, &views, trial.unit(), &mut rec).expect("two consistent views");
+    });
+    black_box(&rec);
+    report(
+        "triangulation_reused",
+        marker_frames / d.as_secs_f64() / 1e6,
+        "M marker-frames/s",
+        "2-camera triangulation (reconstruct_into, reused output)",
     );
 }
 

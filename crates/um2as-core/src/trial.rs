@@ -179,4 +179,17 @@ impl Trial {
     pub fn into_positions(self) -> Vec<f64> {
         self.positions
     }
+
+    /// Puts `positions` in place of the trial's, and gives the old ones back (for reusing their
+    /// memory; [`crate::reconstruct::reconstruct_into`]).
+    ///
+    /// # Panics
+    /// When `positions` is not a whole number of frames.
+    pub(crate) fn swap_positions(&mut self, positions: Vec<f64>) -> Vec<f64> {
+        assert!(
+            positions.len().is_multiple_of(3 * self.labels.len()),
+            "whole frames"
+        );
+        std::mem::replace(&mut self.positions, positions)
+    }
 }

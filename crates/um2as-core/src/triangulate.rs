@@ -89,8 +89,8 @@ pub fn triangulate(views: &[(Camera, [f64; 2])]) -> Result<Triangulated, Triangu
     let mut sq = 0.0;
     for (cam, [u, v]) in views {
         if u.is_finite() && v.is_finite() {
-            let q = cam.project(point).ok_or(TriangulationError::Degenerate)?;
-            sq += (q[0] - u).powi(2) + (q[1] - v).powi(2);
+            let [qu, qv] = reprojected(&cam.l, point).ok_or(TriangulationError::Degenerate)?;
+            sq += (qu - u) * (qu - u) + (qv - v) * (qv - v);
         }
     }
     Ok(Triangulated {
@@ -109,6 +109,30 @@ fn det3(m: &[[f64; 3]; 3]) -> f64 {
         + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
 }
 
+/// The image of `p` through the DLT coefficients `l`, or `None` in the camera's focal plane:
+/// [`Camera::project`] but for multiplying both numerators by `1/w` instead of dividing each by
+/// `w` (one division instead of two, within an ulp of it). Shared with [`batch`], whose results
+/// must stay bit-identical to [`triangulate`]'s.
+#[inline(always)]
+fn reprojected(l: &[f64; 11], p: [f64; 3]) -> Option<[f64; 2]> {
+    let [x, y, z] = p;
+    let w = l[8] * x + l[9] * y + l[10] * z + 1.0;
+    if in_focal_plane(w) {
+        return None;
+    }
+    let r = 1.0 / w;
+    let u = (l[0] * x + l[1] * y + l[2] * z + l[3]) * r;
+    let v = (l[4] * x + l[5] * y + l[6] * z + l[7]) * r;
+    Some([u, v])
+}
+
+/// Whether the denominator `w` of the DLT puts a point in the camera's focal plane (the test of
+/// [`Camera::project`]), written with float comparisons only so that it vectorises.
+#[inline(always)]
+fn in_focal_plane(w: f64) -> bool {
+    !((w.abs() >= 1e-300) & (w.abs() <= f64::MAX))
+}
+
 /// Whether a 3×3 system with determinant `d` and largest absolute entry `scale` counts as
 /// singular ([`TriangulationError::Degenerate`]): `d` not finite, or `|d| ≤ 10⁻¹⁴·scale³`
 /// (a determinant negligible against the largest it could have with entries of that size).
@@ -124,13 +148,15 @@ fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
     if singular(d, scale) {
         return None;
     }
+    // One division, not three (each coordinate within an ulp of `det3(&m) / d`).
+    let inv = 1.0 / d;
     let mut out = [0.0; 3];
     for (col, slot) in out.iter_mut().enumerate() {
         let mut m = *a;
         for row in 0..3 {
             m[row][col] = b[row];
         }
-        *slot = det3(&m) / d;
+        *slot = det3(&m) * inv;
     }
     Some(out)
 }

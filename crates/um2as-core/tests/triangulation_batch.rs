@@ -7,7 +7,9 @@
 
 use proptest::prelude::*;
 use um2as_core::dlt::Camera;
-use um2as_core::reconstruct::{Views, reconstruct};
+use um2as_core::reconstruct::{
+    ReconstructError, Reconstruction, Views, reconstruct, reconstruct_into,
+};
 use um2as_core::triangulate::{TriangulationError, triangulate};
 use um2as_core::units::LengthUnit;
 
@@ -218,6 +220,84 @@ proptest! {
     #[test]
     fn reconstruct_is_triangulate_per_marker_frame((cameras, views) in scene()) {
         check(&cameras, &views)?;
+    }
+
+    /// Into the memory of another scene's reconstruction (longer or shorter, more or fewer
+    /// markers), bit for bit what a fresh `reconstruct` gives.
+    #[test]
+    fn issue_6_reconstruct_into_is_reconstruct((old_cams, old_views) in scene(), (cameras, views) in scene()) {
+        let mut rec = reconstruct(&old_cams, &old_views, LengthUnit::Metre).expect("consistent views");
+        reconstruct_into(&cameras, &views, LengthUnit::Millimetre, &mut rec).expect("consistent views");
+        let fresh = reconstruct(&cameras, &views, LengthUnit::Millimetre).expect("consistent views");
+        prop_assert_eq!(bits(&rec), bits(&fresh));
+    }
+}
+
+/// A reconstruction's trial (labels, rate, unit, first frame; positions), its errors and its
+/// counts, numbers as bits (so that NaN equals NaN).
+type Bits = (
+    (Vec<String>, u64, LengthUnit, u32),
+    Vec<u64>,
+    Vec<u64>,
+    (usize, usize),
+);
+
+/// Everything in a reconstruction, with its numbers as bits.
+fn bits(rec: &Reconstruction) -> Bits {
+    let t = &rec.trial;
+    let b = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    (
+        (
+            t.labels().to_vec(),
+            t.rate_hz().to_bits(),
+            t.unit(),
+            t.first_frame(),
+        ),
+        b(t.positions()),
+        b(&rec.rms_px),
+        (rec.too_few_views, rec.degenerate),
+    )
+}
+
+#[test]
+fn issue_6_reconstruct_into_leaves_its_output_on_an_error() {
+    let cams: Vec<Camera> = (0..2).map(|k| ring(k as f64 * 1.3)).collect();
+    let good = exact_views(&cams, &points(70));
+    let mut rec = reconstruct(&cams, &good, LengthUnit::Metre).expect("consistent views");
+    let before = bits(&rec);
+    let mut part = good.clone();
+    for v in &mut part {
+        v.uv.pop();
+    }
+    let mut other = good.clone();
+    other[1].labels = vec!["other".into()];
+    let cases = [
+        (&cams[..1], &good[..1], ReconstructError::TooFewCameras(1)),
+        (
+            &cams[..],
+            &good[..1],
+            ReconstructError::CountMismatch {
+                cameras: 2,
+                views: 1,
+            },
+        ),
+        (
+            &cams[..],
+            &other[..],
+            ReconstructError::Inconsistent { index: 1 },
+        ),
+        (&cams[..], &part[..], ReconstructError::PartFrame),
+    ];
+    for (cameras, views, error) in cases {
+        assert_eq!(
+            reconstruct(cameras, views, LengthUnit::Metre),
+            Err(error.clone())
+        );
+        assert_eq!(
+            reconstruct_into(cameras, views, LengthUnit::Metre, &mut rec),
+            Err(error)
+        );
+        assert_eq!(bits(&rec), before);
     }
 }
 

@@ -16,9 +16,10 @@
 //! ([`View::seen`]): a mask the compiler can see is a comparison gets turned back into selects
 //! on every accumulator, three instructions each on SSE2 instead of one `and`.
 //!
-//! The loops are compiled for the target's baseline and, on x86-64, once more for AVX2, taken
-//! when the CPU has it ([`triangulate_all`]): the same bits, twice the lanes per instruction
-//! and three-operand instructions.
+//! The loops are compiled for the target's baseline and, on x86-64, twice more, for AVX-512F and
+//! for AVX2, the widest the CPU has taken ([`triangulate_all`]): the same bits, four or two
+//! times the lanes per instruction and three-operand instructions. On the Sapphire Rapids VM
+//! of docs/PERFORMANCE.md the AVX-512F build is 1.07× the AVX2 one, fresh output included.
 
 mod fused;
 mod lane;
@@ -51,9 +52,10 @@ pub(crate) struct Failures {
 /// Writes each point to `xyz` (3 values per marker-frame) and its RMS reprojection error to
 /// `rms_px`, NaN for both where it fails.
 ///
-/// The loops are compiled twice: for the target's baseline (SSE2 on x86-64) and for AVX2,
-/// taken when the CPU has it. The same operations in the same order, only in wider registers
-/// (Rust never fuses a multiply and an add), so both give the same bits; `tests` checks it.
+/// The loops are compiled three times: for the target's baseline (SSE2 on x86-64), for
+/// AVX-512F and for AVX2; the widest the CPU has is taken. The same operations in the same
+/// order, only in wider registers (Rust never fuses a multiply and an add), so all give the same
+/// bits; `tests` checks it.
 ///
 /// # Panics
 /// When `xyz` is not 3 × `rms_px.len()` long, `uv` has not one slice per camera, or a slice is
@@ -65,11 +67,34 @@ pub(crate) fn triangulate_all(
     rms_px: &mut [f64],
 ) -> Failures {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)] // calling the AVX2 build of the loops, on a CPU that has AVX2
-        // SAFETY: `chunks_avx2` only needs AVX2, which the check above found.
-        return unsafe { chunks_avx2(cameras, uv, xyz, rms_px) };
+    {
+        let avx512 = std::arch::is_x86_feature_detected!("avx512f");
+        if avx512 || std::arch::is_x86_feature_detected!("avx2") {
+            #[allow(unsafe_code)]
+            // calling the AVX-512F or AVX2 build of the loops, on a CPU that has it
+            // SAFETY: `chunks_avx512` only needs AVX-512F and `chunks_avx2` only AVX2; each is
+            // called only when the check above found its feature.
+            return unsafe {
+                if avx512 {
+                    chunks_avx512(cameras, uv, xyz, rms_px)
+                } else {
+                    chunks_avx2(cameras, uv, xyz, rms_px)
+                }
+            };
+        }
     }
+    chunks(cameras, uv, xyz, rms_px)
+}
+
+/// [`chunks`] compiled for AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn chunks_avx512(
+    cameras: &[Camera],
+    uv: &[&[f64]],
+    xyz: &mut [f64],
+    rms_px: &mut [f64],
+) -> Failures {
     chunks(cameras, uv, xyz, rms_px)
 }
 
@@ -148,12 +173,19 @@ impl View {
     #[inline(always)]
     fn load(&mut self, uv: &[f64]) {
         let n = uv.len() / 2;
-        let lanes = self.u.iter_mut().zip(self.v.iter_mut());
-        for ((u, v), p) in lanes.zip(uv.chunks_exact(2)) {
-            (*u, *v) = (p[0], p[1]);
+        if let Ok(full) = <&[f64; 2 * LANES]>::try_from(uv) {
+            // A whole chunk: a loop of known length, which the compiler unrolls into shuffles.
+            for (j, p) in full.chunks_exact(2).enumerate() {
+                (self.u[j], self.v[j]) = (p[0], p[1]);
+            }
+        } else {
+            let lanes = self.u.iter_mut().zip(self.v.iter_mut());
+            for ((u, v), p) in lanes.zip(uv.chunks_exact(2)) {
+                (*u, *v) = (p[0], p[1]);
+            }
+            self.u[n..].fill(f64::NAN);
+            self.v[n..].fill(f64::NAN);
         }
-        self.u[n..].fill(f64::NAN);
-        self.v[n..].fill(f64::NAN);
         let lanes = self.u.iter().zip(&self.v);
         for (seen, (&u, &v)) in self.seen.iter_mut().zip(lanes) {
             *seen = mask(finite(u) & finite(v));
@@ -202,8 +234,15 @@ impl Solution {
         let len = rms_px.len();
         rms_px.copy_from_slice(&self.rms_px[..len]);
         let [x, y, z] = &self.point;
-        for (j, out) in xyz.chunks_exact_mut(3).enumerate() {
-            out.copy_from_slice(&[x[j], y[j], z[j]]);
+        if let Ok(full) = <&mut [f64; 3 * LANES]>::try_from(&mut *xyz) {
+            // A whole chunk: a loop of known length, which the compiler turns into shuffles.
+            for (j, out) in full.chunks_exact_mut(3).enumerate() {
+                (out[0], out[1], out[2]) = (x[j], y[j], z[j]);
+            }
+        } else {
+            for (j, out) in xyz.chunks_exact_mut(3).enumerate() {
+                out.copy_from_slice(&[x[j], y[j], z[j]]);
+            }
         }
         let sum = |flags: &[u64; LANES]| flags[..len].iter().sum::<u64>() as usize;
         failures.too_few_views += sum(&self.too_few_views);

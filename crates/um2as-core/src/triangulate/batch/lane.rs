@@ -2,7 +2,7 @@
 //! operation that of [`triangulate`](crate::triangulate::triangulate), except that a view the
 //! camera does not have is masked to zero instead of skipped.
 
-use crate::triangulate::{det3, singular};
+use crate::triangulate::{det3, in_focal_plane, singular};
 
 /// All ones or all zeros: a condition per lane that costs one `and` to apply.
 pub(super) type Mask = u64;
@@ -101,27 +101,28 @@ impl NormalEq {
                 scale = e.abs();
             }
         }
+        let inv = 1.0 / d;
         let point = std::array::from_fn(|col| {
             let mut m = a;
             for (row, b) in m.iter_mut().zip(self.atb) {
                 row[col] = b;
             }
-            det3(&m) / d
+            det3(&m) * inv
         });
         (point, mask(singular(d, scale)))
     }
 }
 
 /// One camera's squared reprojection error of `p`, and all ones where `p` lies in its focal
-/// plane (the test of [`Camera::project`](crate::dlt::Camera::project), formula for formula);
-/// both zero where `seen` is zero.
+/// plane (`triangulate`'s `reprojected`, formula for formula); both zero where `seen` is zero.
 #[inline(always)]
 pub(super) fn reprojection(l: &[f64; 11], p: [f64; 3], u: f64, v: f64, seen: Mask) -> (f64, Mask) {
     let [x, y, z] = p;
     let w = l[8] * x + l[9] * y + l[10] * z + 1.0;
-    let off = !((w.abs() >= 1e-300) & finite(w));
-    let du = (l[0] * x + l[1] * y + l[2] * z + l[3]) / w - u;
-    let dv = (l[4] * x + l[5] * y + l[6] * z + l[7]) / w - v;
+    let off = in_focal_plane(w);
+    let r = 1.0 / w;
+    let du = (l[0] * x + l[1] * y + l[2] * z + l[3]) * r - u;
+    let dv = (l[4] * x + l[5] * y + l[6] * z + l[7]) * r - v;
     (masked(du * du + dv * dv, seen), mask(off) & seen)
 }
 

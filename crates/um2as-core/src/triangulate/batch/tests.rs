@@ -1,8 +1,11 @@
-//! The AVX2 build of the loops gives the same bits as the baseline build (on a CPU without
-//! AVX2 both calls take the baseline, and this checks nothing). That the loops give the bits of
-//! the one-marker `triangulate` is checked through `reconstruct` in `tests/triangulation_batch.rs`.
+//! The vector builds of the loops (AVX-512F, AVX2) give the same bits as the baseline build
+//! (a build the CPU lacks is not run, and on a CPU with neither this checks nothing). That the
+//! loops give the bits of the one-marker `triangulate` is checked through `reconstruct` in
+//! `tests/triangulation_batch.rs`.
 
 use super::{Failures, chunks, triangulate_all};
+#[cfg(target_arch = "x86_64")]
+use super::{chunks_avx2, chunks_avx512};
 use crate::dlt::Camera;
 
 /// Numbers in [-1, 1) from a fixed seed (xorshift64), so that the test needs no dependency.
@@ -33,8 +36,27 @@ fn run(f: Entry, cameras: &[Camera], uv: &[Vec<f64>]) -> Run {
     (bits(xyz), bits(rms_px), failures)
 }
 
+/// The builds this CPU can run, by name: the baseline, the detected one, and each vector build.
+fn builds() -> Vec<(&'static str, Entry)> {
+    let mut builds: Vec<(&'static str, Entry)> = vec![("detected", triangulate_all)];
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            #[allow(unsafe_code)] // calling the AVX-512F build, on a CPU that has it
+            // SAFETY: `chunks_avx512` only needs AVX-512F, which the check above found.
+            builds.push(("avx512", |c, u, x, r| unsafe { chunks_avx512(c, u, x, r) }));
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            #[allow(unsafe_code)] // calling the AVX2 build, on a CPU that has it
+            // SAFETY: `chunks_avx2` only needs AVX2, which the check above found.
+            builds.push(("avx2", |c, u, x, r| unsafe { chunks_avx2(c, u, x, r) }));
+        }
+    }
+    builds
+}
+
 #[test]
-fn avx2_and_baseline_builds_agree_to_the_bit() {
+fn vector_and_baseline_builds_agree_to_the_bit() {
     let mut r = Numbers(0x9E37_79B9_7F4A_7C15);
     let mut failures = Failures::default();
     for cameras in 2..=5 {
@@ -61,8 +83,14 @@ fn avx2_and_baseline_builds_agree_to_the_bit() {
                 cams[1] = cams[0];
                 uv[1] = uv[0].clone();
             }
-            let (baseline, detected) = (run(chunks, &cams, &uv), run(triangulate_all, &cams, &uv));
-            assert_eq!(baseline, detected, "{cameras} cameras, {n} marker-frames");
+            let baseline = run(chunks, &cams, &uv);
+            for (name, build) in builds() {
+                let other = run(build, &cams, &uv);
+                assert_eq!(
+                    baseline, other,
+                    "{name}: {cameras} cameras, {n} marker-frames"
+                );
+            }
             failures.too_few_views += baseline.2.too_few_views;
             failures.degenerate += baseline.2.degenerate;
         }
