@@ -173,19 +173,12 @@ impl View {
     #[inline(always)]
     fn load(&mut self, uv: &[f64]) {
         let n = uv.len() / 2;
-        if let Ok(full) = <&[f64; 2 * LANES]>::try_from(uv) {
-            // A whole chunk: a loop of known length, which the compiler unrolls into shuffles.
-            for (j, p) in full.chunks_exact(2).enumerate() {
-                (self.u[j], self.v[j]) = (p[0], p[1]);
-            }
-        } else {
-            let lanes = self.u.iter_mut().zip(self.v.iter_mut());
-            for ((u, v), p) in lanes.zip(uv.chunks_exact(2)) {
-                (*u, *v) = (p[0], p[1]);
-            }
-            self.u[n..].fill(f64::NAN);
-            self.v[n..].fill(f64::NAN);
+        let lanes = self.u.iter_mut().zip(self.v.iter_mut());
+        for ((u, v), p) in lanes.zip(uv.chunks_exact(2)) {
+            (*u, *v) = (p[0], p[1]);
         }
+        self.u[n..].fill(f64::NAN);
+        self.v[n..].fill(f64::NAN);
         let lanes = self.u.iter().zip(&self.v);
         for (seen, (&u, &v)) in self.seen.iter_mut().zip(lanes) {
             *seen = mask(finite(u) & finite(v));
@@ -234,15 +227,8 @@ impl Solution {
         let len = rms_px.len();
         rms_px.copy_from_slice(&self.rms_px[..len]);
         let [x, y, z] = &self.point;
-        if let Ok(full) = <&mut [f64; 3 * LANES]>::try_from(&mut *xyz) {
-            // A whole chunk: a loop of known length, which the compiler turns into shuffles.
-            for (j, out) in full.chunks_exact_mut(3).enumerate() {
-                (out[0], out[1], out[2]) = (x[j], y[j], z[j]);
-            }
-        } else {
-            for (j, out) in xyz.chunks_exact_mut(3).enumerate() {
-                out.copy_from_slice(&[x[j], y[j], z[j]]);
-            }
+        for (j, out) in xyz.chunks_exact_mut(3).enumerate() {
+            out.copy_from_slice(&[x[j], y[j], z[j]]);
         }
         let sum = |flags: &[u64; LANES]| flags[..len].iter().sum::<u64>() as usize;
         failures.too_few_views += sum(&self.too_few_views);
