@@ -424,7 +424,94 @@ fn tables() -> impl Strategy<Value = (AngleTable, u32)> {
         })
 }
 
+/// `frames` rows of two joints: angles from a fixed pattern over several turns, some missing
+/// with their flag.
+fn long_table(frames: usize) -> AngleTable {
+    let mut angles = Vec::with_capacity(6 * frames);
+    let mut flags = Vec::with_capacity(2 * frames);
+    for f in 0..frames {
+        for j in 0..2 {
+            if (f + j) % 97 == 0 {
+                angles.extend_from_slice(&[f64::NAN; 3]);
+                flags.push(Flags::MISSING_MARKER);
+            } else {
+                let x = (f * 2 + j) as f64;
+                angles.extend_from_slice(&[(0.37 * x).sin() * 7.0, -0.001 * x, 1e-9 * x]);
+                flags.push(Flags(((f % 4) as u8) << 3));
+            }
+        }
+    }
+    AngleTable::from_parts(vec![column("hip"), column("knee")], 3, 120.0, angles, flags)
+}
+
+#[test]
+fn issue_6_write_parallel_writes_the_bytes_of_write() {
+    let block = angles_csv::PARALLEL_ROWS;
+    let batch = 2 * rayon::current_num_threads() * block;
+    for frames in [
+        0,
+        1,
+        block - 1,
+        block,
+        block + 1,
+        batch,
+        batch + 7,
+        3 * batch + block / 2,
+    ] {
+        let t = long_table(frames);
+        let (mut one, mut all) = (Vec::new(), Vec::new());
+        angles_csv::write(&t, 40, &mut one).unwrap();
+        angles_csv::write_parallel(&t, 40, &mut all).unwrap();
+        assert_eq!(one.len(), all.len(), "{frames} frames");
+        assert!(one == all, "{frames} frames: the bytes differ");
+        assert_eq!(one.iter().filter(|&&b| b == b'\n').count(), frames + 1);
+    }
+}
+
+#[test]
+fn issue_6_write_parallel_refuses_what_write_refuses() {
+    let mut t = long_table(3 * angles_csv::PARALLEL_ROWS);
+    // An angle whose degrees are infinite, in the third block.
+    let row = 2 * angles_csv::PARALLEL_ROWS + 5;
+    let mut angles = t.raw_angles().to_vec();
+    angles[6 * row + 1] = 1e308;
+    t = AngleTable::from_parts(
+        t.columns.clone(),
+        t.start_frame,
+        t.rate_hz,
+        angles,
+        t.raw_flags().to_vec(),
+    );
+    type Writer = fn(&AngleTable, &mut Vec<u8>) -> std::io::Result<()>;
+    let writers: [Writer; 2] = [
+        |t, out| angles_csv::write(t, 1, out),
+        |t, out| angles_csv::write_parallel(t, 1, out),
+    ];
+    for write in writers {
+        let mut out = Vec::new();
+        let e = write(&t, &mut out).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        assert!(e.to_string().contains("infinite angle"), "{e}");
+        // The rows before the failing block have been written, not the failing row.
+        assert!(out.iter().filter(|&&b| b == b'\n').count() <= row + 1);
+    }
+    let mut bad = long_table(10);
+    bad.columns[1].id = "has,comma".into();
+    let mut out = Vec::new();
+    let e = angles_csv::write_parallel(&bad, 1, &mut out).unwrap_err();
+    assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+    assert!(out.is_empty(), "nothing written before the check");
+}
+
 proptest! {
+    #[test]
+    fn issue_6_write_parallel_is_write_on_any_table((t, first) in tables()) {
+        let (mut one, mut all) = (Vec::new(), Vec::new());
+        angles_csv::write(&t, first, &mut one).unwrap();
+        angles_csv::write_parallel(&t, first, &mut all).unwrap();
+        prop_assert_eq!(one, all);
+    }
+
     #[test]
     fn angles_csv_round_trips_any_table((t, first) in tables()) {
         let mut out = Vec::new();
