@@ -3,6 +3,7 @@
 //! `formats_markers.rs`.
 
 use um2as_core::io::csv_markers::{self, CsvMarkersError, ReadOptions};
+use um2as_core::io::tdc;
 use um2as_core::io::trc::{self, TrcError, TrcWarning};
 use um2as_core::io::{TextError, TextErrorKind};
 use um2as_core::trial::{Trial, TrialError};
@@ -229,9 +230,18 @@ fn writers_refuse_labels_that_would_not_read_back() {
         let mut out = Vec::new();
         let csv = csv_markers::write(&t, &mut out);
         let trc = trc::write(&t, "", &mut out);
+        let mut tdc_text = Vec::new();
+        let tdc = tdc::write(&t, &mut tdc_text);
         let ok =
             |sep: char| !bad.is_empty() && !bad.contains([sep, '\n', '"']) && bad.trim() == bad;
         assert_eq!(trc.is_ok(), ok('\t'), "{bad:?}");
+        // TDC reads quotes as they are.
+        let tdc_ok = !bad.is_empty() && !bad.contains(['\t', '\n']) && bad.trim() == bad;
+        assert_eq!(tdc.is_ok(), tdc_ok, "{bad:?}");
+        if tdc_ok {
+            let back = tdc::parse(&tdc_text).unwrap();
+            assert_eq!(back.labels(), t.labels());
+        }
         assert_eq!(csv.is_ok(), ok(','), "{bad:?}");
         if let Err(e) = csv {
             assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
@@ -245,6 +255,10 @@ fn writers_refuse_labels_that_would_not_read_back() {
     )
     .unwrap();
     assert!(trc::write(&t, "", Vec::new()).is_err());
+    // TDC wrote `inf`, which no reader takes as a number (found in the review of issue 6's
+    // writers).
+    let e = tdc::write(&t, Vec::new()).unwrap_err();
+    assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
     assert!(csv_markers::write(&t, Vec::new()).is_err());
 }
 

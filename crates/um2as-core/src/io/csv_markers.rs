@@ -294,5 +294,5 @@ pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
         }
     }
     buf.push(b'\n');
-    super::text::write_marker_rows(trial, b',', buf, out)
+    super::text::write_marker_rows(trial, b',', b"", buf, out)
 }

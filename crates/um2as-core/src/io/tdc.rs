@@ -24,8 +24,9 @@
 //!   numbers but takes time from the rate.
 
 use super::text::{
-    Fields, LineSource, Lines, ReadLines, TextError, TextErrorKind, end_of_row, parse_number,
-    push_markers, push_number, row_number, shorten, trim,
+    Fields, LineSource, Lines, ReadLines, TextError, TextErrorKind, end_of_row, infinite,
+    parse_number, push_markers, push_number, row_number, shorten, trim, unwritable,
+    write_marker_rows,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -227,11 +228,21 @@ fn header_labels(head: &str, n: usize) -> Result<Vec<String>, TextError> {
     Ok(labels)
 }
 
-/// Writes a trial as TDC.
+/// Writes a trial as TDC (the layout in the [module docs](self)).
 ///
 /// # Errors
-/// Only the writer's I/O errors.
-pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
+/// The writer's I/O errors, and [`std::io::ErrorKind::InvalidInput`] (before anything is
+/// written) for a label that would not read back the same (empty, surrounding white space, a
+/// tab or a line break; the reader takes quotes as they are) or an infinite coordinate, which
+/// no reader takes as a number.
+pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
+    let writable = |l: &str| !l.is_empty() && l.trim() == l && !l.contains(['\t', '\n', '\r']);
+    if let Some(l) = trial.labels().iter().find(|l| !writable(l)) {
+        return Err(unwritable("the marker label", l));
+    }
+    if trial.positions().iter().any(|v| v.is_infinite()) {
+        return Err(infinite("coordinate"));
+    }
     let mut buf = Vec::with_capacity(1 << 16);
     buf.extend_from_slice(format!("{MAGIC}\t1\nrate_hz\t").as_bytes());
     push_number(&mut buf, trial.rate_hz());
@@ -247,19 +258,5 @@ pub fn write(trial: &Trial, mut out: impl Write) -> std::io::Result<()> {
         buf.extend_from_slice(format!("\t{l}.x\t{l}.y\t{l}.z").as_bytes());
     }
     buf.push(b'\n');
-    for f in 0..trial.frames() {
-        push_number(&mut buf, (trial.first_frame() as usize + f) as f64);
-        buf.push(b'\t');
-        push_number(&mut buf, trial.time(f));
-        for v in trial.frame(f) {
-            buf.push(b'\t');
-            push_number(&mut buf, *v);
-        }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+    write_marker_rows(trial, b'\t', b"NaN", buf, out)
 }

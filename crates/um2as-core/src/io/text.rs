@@ -407,11 +407,12 @@ pub(crate) fn infinite(what: &str) -> std::io::Error {
 }
 
 /// Writes a trial's rows after a header already in `buf`: frame number, time, then every
-/// coordinate (a missing one as an empty field), separated by `sep`, flushed in 64 KiB chunks.
-/// The row layout that TRC and marker CSV share.
+/// coordinate (a missing one as `missing`: empty, or TDC's `NaN`), separated by `sep`, flushed
+/// in 64 KiB chunks. The row layout that TDC, TRC and marker CSV share.
 pub(crate) fn write_marker_rows(
     trial: &crate::trial::Trial,
     sep: u8,
+    missing: &[u8],
     mut buf: Vec<u8>,
     mut out: impl std::io::Write,
 ) -> std::io::Result<()> {
@@ -421,7 +422,9 @@ pub(crate) fn write_marker_rows(
         push_time(&mut buf, trial.time(f));
         for v in trial.frame(f) {
             buf.push(sep);
-            if !v.is_nan() {
+            if v.is_nan() {
+                buf.extend_from_slice(missing);
+            } else {
                 push_number(&mut buf, *v);
             }
         }

@@ -448,5 +448,5 @@ pub fn write(trial: &Trial, file_name: &str, out: impl Write) -> std::io::Result
         }
     }
     buf.extend_from_slice(b"\n\n");
-    super::text::write_marker_rows(trial, b'\t', buf, out)
+    super::text::write_marker_rows(trial, b'\t', b"", buf, out)
 }
