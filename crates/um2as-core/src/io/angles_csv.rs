@@ -140,9 +140,8 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
 
 /// [`write`] with the rows formatted on every thread of the current rayon pool, in blocks
 /// written in order: the same bytes, sooner on several cores (1.2–1.6× on the 2-vCPU VM of
-/// docs/PERFORMANCE.md, whose two vCPUs share more than a core would); the command line writes
-/// its angle CSV files so. Memory stays bounded: a few blocks of [`PARALLEL_ROWS`] rows at a
-/// time, their buffers reused.
+/// docs/PERFORMANCE.md); the command line writes its angle CSV files so. Memory stays
+/// bounded: a few blocks of [`PARALLEL_ROWS`] rows at a time, their buffers reused.
 ///
 /// ```
 /// use um2as_core::analysis::{Selection, analyse};
