@@ -110,9 +110,9 @@ fn det3(m: &[[f64; 3]; 3]) -> f64 {
 }
 
 /// The image of `p` through the DLT coefficients `l`, or `None` in the camera's focal plane:
-/// [`Camera::project`] but for multiplying both numerators by `1/w` instead of dividing each by
-/// `w` (one division instead of two, within an ulp of it). Shared with [`batch`], whose results
-/// must stay bit-identical to [`triangulate`]'s.
+/// [`Camera::project`] but for multiplying both numerators by `1/w` instead of dividing each
+/// by `w` (one division instead of two, an ulp or two from it at most). Shared with [`batch`],
+/// whose results must stay bit-identical to [`triangulate`]'s.
 #[inline(always)]
 fn reprojected(l: &[f64; 11], p: [f64; 3]) -> Option<[f64; 2]> {
     let [x, y, z] = p;
@@ -148,7 +148,7 @@ fn solve3(a: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
     if singular(d, scale) {
         return None;
     }
-    // One division, not three (each coordinate within an ulp of `det3(&m) / d`).
+    // One division, not three (each coordinate an ulp or two from `det3(&m) / d` at most).
     let inv = 1.0 / d;
     let mut out = [0.0; 3];
     for (col, slot) in out.iter_mut().enumerate() {
