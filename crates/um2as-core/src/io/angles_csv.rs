@@ -138,7 +138,7 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
     out.write_all(&buf)
 }
 
-/// [`write`] with the rows formatted on every thread of the current rayon pool, in blocks
+/// [`write()`] with the rows formatted on every thread of the current rayon pool, in blocks
 /// written in order: the same bytes, sooner on several cores (1.2–1.6× on the 2-vCPU VM of
 /// docs/PERFORMANCE.md); the command line writes its angle CSV files so. Memory stays
 /// bounded: a few blocks of [`PARALLEL_ROWS`] rows at a time, their buffers reused.
@@ -164,7 +164,7 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
 /// ```
 ///
 /// # Errors
-/// As [`write`]. After an infinite angle, the blocks before its block have been written.
+/// As [`write()`]. After an infinite angle, the blocks before its block have been written.
 pub fn write_parallel(
     table: &AngleTable,
     first_frame: u32,
@@ -195,7 +195,7 @@ pub fn write_parallel(
     Ok(())
 }
 
-/// Rows formatted between flushes by [`write`].
+/// Rows formatted between flushes by [`write()`].
 const FLUSH_ROWS: usize = 64;
 
 /// Rows per block of [`write_parallel`]: large enough that a block's work dwarfs handing it to
