@@ -177,16 +177,6 @@ fn analysis(trial: &Trial, runs: usize) {
         "MB/s",
         "angle CSV write (angles_csv::write)",
     );
-    let d = median(runs, || {
-        out.clear();
-        angles_csv::write_parallel(&table, 1, &mut out).expect("writing to memory");
-    });
-    report(
-        "angles_csv_write_parallel",
-        capacity as f64 / d.as_secs_f64() / 1e6,
-        "MB/s",
-        "angle CSV write, all cores (angles_csv::write_parallel)",
-    );
     report(
         "angles_csv_bytes",
         capacity as f64 / 1e6,

@@ -308,7 +308,7 @@ pub fn write_angles(
     w: &mut dyn Write,
 ) -> std::io::Result<()> {
     match format {
-        AngleFormat::Csv => angles_csv::write_parallel(table, first_frame, w),
+        AngleFormat::Csv => angles_csv::write(table, first_frame, w),
         AngleFormat::Um2as => angle_file::write(table, angle_file::Precision::Full, w),
         AngleFormat::Mot => mot::write(table, name, w),
     }

@@ -126,88 +126,6 @@ pub(crate) fn push_degrees(buf: &mut Vec<u8>, radians: f64) -> std::io::Result<(
 /// not read back the same (empty, surrounding white space, a comma, a quote or a line break;
 /// before anything is written) or an infinite angle.
 pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::io::Result<()> {
-    let mut buf = header_line(table)?;
-    let rows = Rows::new(table, first_frame);
-    for start in (0..table.frames()).step_by(FLUSH_ROWS) {
-        rows.push(start..(start + FLUSH_ROWS).min(table.frames()), &mut buf)?;
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
-}
-
-/// [`write()`] with the rows formatted on every thread of the current rayon pool, in blocks
-/// written in order: the same bytes, sooner on several cores (1.2–1.6× on the 2-vCPU VM of
-/// docs/PERFORMANCE.md); the command line writes its angle CSV files so. Memory stays
-/// bounded: a few blocks of [`PARALLEL_ROWS`] rows at a time, their buffers reused.
-///
-/// ```
-/// use um2as_core::analysis::{Selection, analyse};
-/// use um2as_core::io::angles_csv;
-/// use um2as_core::model::builtin;
-/// use um2as_core::{trial::Trial, units::LengthUnit};
-/// let labels: Vec<String> = ["head", "thorax"]
-///     .iter()
-///     .flat_map(|s| ["front", "back", "y"].map(|m| format!("{s}_{m}")))
-///     .collect();
-/// let frame = [50.0, 0.0, 0.0, -50.0, 0.0, 0.0, 0.0, 80.0, 0.0,
-///     50.0, 0.0, 0.0, -50.0, 0.0, 0.0, 0.0, 80.0, 0.0];
-/// let trial = Trial::new(labels, 100.0, LengthUnit::Millimetre, frame.repeat(10_000)).unwrap();
-/// let model = builtin::thesis();
-/// let table = analyse(&trial, &model, &Selection::joints(&model, &["c7_t1"])).unwrap();
-/// let (mut one, mut all) = (Vec::new(), Vec::new());
-/// angles_csv::write(&table, 1, &mut one).unwrap();
-/// angles_csv::write_parallel(&table, 1, &mut all).unwrap();
-/// assert_eq!(one, all);
-/// ```
-///
-/// # Errors
-/// As [`write()`]. After an infinite angle, the blocks before its block have been written.
-pub fn write_parallel(
-    table: &AngleTable,
-    first_frame: u32,
-    mut out: impl Write,
-) -> std::io::Result<()> {
-    use rayon::prelude::*;
-    out.write_all(&header_line(table)?)?;
-    let rows = Rows::new(table, first_frame);
-    let blocks: Vec<std::ops::Range<usize>> = (0..table.frames())
-        .step_by(PARALLEL_ROWS)
-        .map(|start| start..(start + PARALLEL_ROWS).min(table.frames()))
-        .collect();
-    let mut bufs = vec![Vec::new(); 2 * rayon::current_num_threads().max(1)];
-    for batch in blocks.chunks(bufs.len()) {
-        let done: Vec<std::io::Result<()>> = bufs
-            .par_iter_mut()
-            .zip(batch)
-            .map(|(buf, block)| {
-                buf.clear();
-                rows.push(block.clone(), buf)
-            })
-            .collect();
-        for (buf, done) in bufs.iter().zip(done) {
-            done?;
-            out.write_all(buf)?;
-        }
-    }
-    Ok(())
-}
-
-/// Rows formatted between flushes by [`write()`].
-const FLUSH_ROWS: usize = 64;
-
-/// Rows per block of [`write_parallel`]: large enough that a block's work dwarfs handing it to
-/// a thread, small enough that a few blocks' text (about 1 KB a row for 14 joints) is little
-/// memory.
-pub const PARALLEL_ROWS: usize = 4096;
-
-/// The header line of `table`'s CSV.
-///
-/// # Errors
-/// [`std::io::ErrorKind::InvalidInput`] for a joint id that would not read back the same.
-fn header_line(table: &AngleTable) -> std::io::Result<Vec<u8>> {
     if let Some(c) = table.columns.iter().find(|c| !writable_label(&c.id, b',')) {
         return Err(unwritable("the joint id", &c.id));
     }
@@ -222,49 +140,28 @@ fn header_line(table: &AngleTable) -> std::io::Result<Vec<u8>> {
         buf.extend_from_slice(format!(",{}_flags", c.id).as_bytes());
     }
     buf.push(b'\n');
-    Ok(buf)
-}
-
-/// What formatting a table's data rows needs: the table, the first row's frame number and the
-/// text of each flags value.
-struct Rows<'a> {
-    table: &'a AngleTable,
-    first: u64,
-    flags: Vec<String>,
-}
-
-impl<'a> Rows<'a> {
-    fn new(table: &'a AngleTable, first_frame: u32) -> Self {
-        Self {
-            table,
-            first: u64::from(first_frame) + table.start_frame as u64,
-            flags: flag_texts(),
-        }
-    }
-
-    /// Appends the rows `rows` (indices into the table), each ending in a line break.
-    ///
-    /// # Errors
-    /// For an infinite angle.
-    fn push(&self, rows: std::ops::Range<usize>, buf: &mut Vec<u8>) -> std::io::Result<()> {
-        let table = self.table;
-        let joints = table.columns.len();
-        for row in rows {
-            push_uint(buf, self.first + row as u64);
+    let texts = flag_texts();
+    let joints = table.columns.len();
+    let first = u64::from(first_frame) + table.start_frame as u64;
+    for row in 0..table.frames() {
+        push_uint(&mut buf, first + row as u64);
+        buf.push(b',');
+        push_time(&mut buf, table.time(row));
+        for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
             buf.push(b',');
-            push_time(buf, table.time(row));
-            for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
-                buf.push(b',');
-                push_degrees(buf, *a)?;
-            }
-            for f in &table.raw_flags()[joints * row..joints * (row + 1)] {
-                buf.push(b',');
-                buf.extend_from_slice(self.flags[usize::from(f.0)].as_bytes());
-            }
-            buf.push(b'\n');
+            push_degrees(&mut buf, *a)?;
         }
-        Ok(())
+        for f in &table.raw_flags()[joints * row..joints * (row + 1)] {
+            buf.push(b',');
+            buf.extend_from_slice(texts[usize::from(f.0)].as_bytes());
+        }
+        buf.push(b'\n');
+        if buf.len() > 1 << 16 {
+            out.write_all(&buf)?;
+            buf.clear();
+        }
     }
+    out.write_all(&buf)
 }
 
 /// Reads an angles CSV file.
