@@ -81,6 +81,14 @@ pub enum CalibrationError {
     OriginInFocalPlane,
 }
 
+/// Whether the denominator `w` of the DLT puts a point in the camera's focal plane (`|w|`
+/// below 1e-300, infinite or NaN): the one test of [`Camera::project`] and of triangulation's
+/// reprojections, written with float comparisons only so that it vectorises.
+#[inline(always)]
+pub(crate) fn in_focal_plane(w: f64) -> bool {
+    !((w.abs() >= 1e-300) & (w.abs() <= f64::MAX))
+}
+
 impl Camera {
     /// The 3×4 projection matrix `[L1 L2 L3 L4; L5 L6 L7 L8; L9 L10 L11 1]`.
     pub fn projection(&self) -> [[f64; 4]; 3] {
@@ -102,7 +110,7 @@ impl Camera {
     pub fn project(&self, p: [f64; 3]) -> Option<[f64; 2]> {
         let l = &self.l;
         let w = l[8] * p[0] + l[9] * p[1] + l[10] * p[2] + 1.0;
-        if w.abs() < 1e-300 || !w.is_finite() {
+        if in_focal_plane(w) {
             return None;
         }
         let u = (l[0] * p[0] + l[1] * p[1] + l[2] * p[2] + l[3]) / w;

@@ -8,7 +8,7 @@
 //! [`triangulate`] reconstructs one marker-frame; [`crate::reconstruct::reconstruct`] runs the
 //! same arithmetic over many marker-frames at once, with bit-identical results.
 
-use crate::dlt::Camera;
+use crate::dlt::{Camera, in_focal_plane};
 
 pub(crate) mod batch;
 
@@ -124,13 +124,6 @@ fn reprojected(l: &[f64; 11], p: [f64; 3]) -> Option<[f64; 2]> {
     let u = (l[0] * x + l[1] * y + l[2] * z + l[3]) * r;
     let v = (l[4] * x + l[5] * y + l[6] * z + l[7]) * r;
     Some([u, v])
-}
-
-/// Whether the denominator `w` of the DLT puts a point in the camera's focal plane (the test of
-/// [`Camera::project`]), written with float comparisons only so that it vectorises.
-#[inline(always)]
-fn in_focal_plane(w: f64) -> bool {
-    !((w.abs() >= 1e-300) & (w.abs() <= f64::MAX))
 }
 
 /// Whether a 3×3 system with determinant `d` and largest absolute entry `scale` counts as

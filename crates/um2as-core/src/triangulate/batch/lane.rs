@@ -2,7 +2,8 @@
 //! operation that of [`triangulate`](crate::triangulate::triangulate), except that a view the
 //! camera does not have is masked to zero instead of skipped.
 
-use crate::triangulate::{det3, in_focal_plane, singular};
+use crate::dlt::in_focal_plane;
+use crate::triangulate::{det3, singular};
 
 /// All ones or all zeros: a condition per lane that costs one `and` to apply.
 pub(super) type Mask = u64;
