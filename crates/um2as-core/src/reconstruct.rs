@@ -107,8 +107,7 @@ pub fn reconstruct(
     views: &[Views],
     unit: LengthUnit,
 ) -> Result<Reconstruction, ReconstructError> {
-    let mut trial = checked(cameras, views, unit)?;
-    let n = views[0].uv.len() / 2;
+    let (mut trial, n) = checked(cameras, views, unit)?;
     let (mut xyz, mut rms_px) = (vec![0.0; 3 * n], vec![0.0; n]);
     let failures = triangulate(cameras, views, &mut xyz, &mut rms_px);
     trial.swap_positions(xyz);
@@ -127,7 +126,7 @@ pub fn reconstruct(
 ///
 /// ```
 /// use um2as_core::dlt::Camera;
-/// use um2as_core::reconstruct::{Views, reconstruct, reconstruct_into};
+/// use um2as_core::reconstruct::{ReconstructError, Views, reconstruct, reconstruct_into};
 /// use um2as_core::units::LengthUnit;
 /// let a = Camera { l: [1000.0, 0.0, 0.0, 320.0, 0.0, 1000.0, 0.0, 240.0, 0.0, 0.0, 0.4] };
 /// let b = Camera { l: [0.0, 0.0, 1000.0, 320.0, 0.0, 1000.0, 0.0, 240.0, -0.4, 0.0, 0.0] };
@@ -143,10 +142,13 @@ pub fn reconstruct(
 /// let next = views([0.3, 0.2, 0.1], 2);
 /// reconstruct_into(&[a, b], &next, LengthUnit::Metre, &mut rec).unwrap();
 /// assert_eq!(rec, reconstruct(&[a, b], &next, LengthUnit::Metre).unwrap());
-/// assert!(rec.trial.frames() == 2 && (rec.trial.position(1, 0)[0] - 0.3).abs() < 1e-12);
-/// // A mismatch is an error, and leaves `rec` as it was.
-/// assert!(reconstruct_into(&[a], &next[..1], LengthUnit::Metre, &mut rec).is_err());
 /// assert_eq!(rec.trial.frames(), 2);
+/// assert!((rec.trial.position(1, 0)[0] - 0.3).abs() < 1e-12);
+/// // One camera is an error, and leaves `rec` as it was.
+/// let before = rec.clone();
+/// let one = reconstruct_into(&[a], &next[..1], LengthUnit::Metre, &mut rec);
+/// assert_eq!(one, Err(ReconstructError::TooFewCameras(1)));
+/// assert_eq!(rec, before);
 /// ```
 ///
 /// # Errors
@@ -157,8 +159,7 @@ pub fn reconstruct_into(
     unit: LengthUnit,
     out: &mut Reconstruction,
 ) -> Result<(), ReconstructError> {
-    let mut trial = checked(cameras, views, unit)?;
-    let n = views[0].uv.len() / 2;
+    let (mut trial, n) = checked(cameras, views, unit)?;
     let mut xyz = out.trial.swap_positions(Vec::new());
     // Every element is written below: only memory beyond the old length is filled first.
     xyz.truncate(3 * n);
@@ -173,13 +174,13 @@ pub fn reconstruct_into(
     Ok(())
 }
 
-/// The frameless trial that `views` will fill, after checking that they match `cameras` and
-/// each other.
+/// The frameless trial that `views` will fill and their number of marker-frames, after
+/// checking that they match `cameras` and each other.
 fn checked(
     cameras: &[Camera],
     views: &[Views],
     unit: LengthUnit,
-) -> Result<Trial, ReconstructError> {
+) -> Result<(Trial, usize), ReconstructError> {
     if cameras.len() != views.len() {
         return Err(ReconstructError::CountMismatch {
             cameras: cameras.len(),
@@ -198,12 +199,8 @@ fn checked(
     if !first.uv.len().is_multiple_of(2 * first.labels.len().max(1)) {
         return Err(ReconstructError::PartFrame);
     }
-    Ok(Trial::new(
-        first.labels.clone(),
-        first.rate_hz,
-        unit,
-        Vec::new(),
-    )?)
+    let trial = Trial::new(first.labels.clone(), first.rate_hz, unit, Vec::new())?;
+    Ok((trial, first.uv.len() / 2))
 }
 
 /// Triangulates every marker-frame of `views` (checked) into `xyz` and `rms_px`.
