@@ -147,6 +147,7 @@ re-analysing a trial or a batch going trial after trial can.
 | the same, all $cores cores, reused table (\`analysis::analyse_parallel_into\`) | $(f "%.2f" "$analysis_par_wb_re") M joint-frames/s | | | numpy closed form 2.7 M | $(f "%.2f" "$analysis_par_wb_re / 2.7") |
 | TDC parse | $(f "%.0f" "$tdc") MB/s | ≥ 300 | $(ok "$tdc >= 300") | | |
 | CSV markers parse | $(f "%.0f" "$csv") MB/s | ≥ 300 | $(ok "$csv >= 300") | | |
+| the same streamed, rows parsed on all $cores cores while the next block is read (\`csv_markers::read\`, as the command line reads) | $(f "%.0f" "$csv_read") MB/s | | | | |
 | TRC parse | $(f "%.0f" "$trc") MB/s | ≥ 300 | $(ok "$trc >= 300") | | |
 | C3D read (\`io::c3d::parse\`) | $(f "%.1f" "$c3d") M marker-frames/s | ≥ 20 | $(ok "$c3d >= 20") | ezc3d 1.3 M | $(f "%.1f" "$c3d / 1.3") |
 | angle CSV write (\`io::angles_csv::write\`) | $(f "%.0f" "$write") MB/s | ≥ 200 | $(ok "$write >= 200") | | |
@@ -177,7 +178,7 @@ $references
 
 | stage | seconds |
 |---|---:|
-| read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv_read") MB/s, \`csv_markers::read\` from memory) | $est_parse |
+| read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv_read") MB/s, \`csv_markers::read\` from memory, all cores) | $est_parse |
 | analysis ($FRAMES × $joints joint-frames, \`analyse_parallel\` as the command runs it) | $est_analysis |
 | write the angle CSV ($(f "%.0f" "$angle_mb") MB) | $est_write |
 | the rest: wall time minus the above (reading the file, page faults, fsync, rename; negative when the bench ran on a busier machine than the whole process) | $est_rest |

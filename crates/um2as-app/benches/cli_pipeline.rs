@@ -213,7 +213,8 @@ fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
         "s",
         "CSV markers parse, whole trial",
     );
-    // What `um2as angles trial.csv` does: the streaming reader, in blocks.
+    // What `um2as angles trial.csv` does: the streaming reader, in blocks, its rows parsed on
+    // the rayon pool.
     let d = median(runs, || {
         csv_markers::read(&text[..], &options).expect("reads back")
     });
@@ -221,7 +222,7 @@ fn parsing(trial: &Trial, runs: usize, marker_frames: f64) {
         "csv_read",
         text.len() as f64 / d.as_secs_f64() / 1e6,
         "MB/s",
-        "CSV markers streaming read (csv_markers::read)",
+        "CSV markers streaming read, all cores (csv_markers::read)",
     );
     text.clear();
     trc::write(trial, "bench.trc", &mut text).expect("writing to memory");

@@ -180,6 +180,65 @@ fn errors_past_many_blocks_keep_their_line_and_field() {
     }
 }
 
+/// Issue 6 (parallel reading): the rows of a stream are parsed in blocks on the rayon pool;
+/// with two errors far apart in a file of many blocks, the first is the one reported, at its
+/// line, as `parse` reports it — a frame number off by one, or a field that is not a number.
+#[test]
+fn issue_6_parallel_reading_reports_the_first_error_in_the_file() {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .expect("a pool");
+    let [_, csv, trc] = files(&sample(150_000));
+    for (k, file) in [(1, csv), (2, trc)] {
+        let sep = if k == 1 { "," } else { "\t" };
+        let text = String::from_utf8(file).unwrap();
+        let header = if k == 1 { 1 } else { 6 }; // TRC: five header lines and a blank one
+        // Row r (from 0) is on line header + 1 + r and has frame number 3 + r.
+        let frame_at = |text: &str, r: usize, to: usize| {
+            text.replacen(&format!("\n{}{sep}", 3 + r), &format!("\n{to}{sep}"), 1)
+        };
+        let number_at = |text: &str, r: usize| {
+            text.replacen(
+                &format!("\n{}{sep}", 3 + r),
+                &format!("\n{}{sep}x", 3 + r),
+                1,
+            )
+        };
+        let both_errors = number_at(&frame_at(&text, 70_000, 70_010), 110_000);
+        let only_number = number_at(&text, 110_000);
+        for (bytes, line, what) in [
+            (both_errors, header + 1 + 70_000, "frame number 70003"),
+            (only_number, header + 1 + 110_000, "expected a number"),
+        ] {
+            for step in [65_537, usize::MAX] {
+                let r = Trickle {
+                    bytes: bytes.as_bytes(),
+                    step,
+                };
+                let streamed = pool.install(|| match k {
+                    1 => csv_markers::read(r, &ReadOptions::default())
+                        .map(|_| ())
+                        .map_err(|e| e.to_string()),
+                    _ => trc::read(r).map(|_| ()).map_err(|e| e.to_string()),
+                });
+                let in_memory = match k {
+                    1 => csv_markers::parse(bytes.as_bytes(), &ReadOptions::default())
+                        .map(|_| ())
+                        .map_err(|e| e.to_string()),
+                    _ => trc::parse(bytes.as_bytes())
+                        .map(|_| ())
+                        .map_err(|e| e.to_string()),
+                };
+                let e = in_memory.clone().unwrap_err();
+                assert!(e.starts_with(&format!("line {line}, field ")), "{e}");
+                assert!(e.contains(what), "{e}");
+                assert_eq!(streamed, in_memory, "format {k}, step {step}");
+            }
+        }
+    }
+}
+
 #[test]
 fn read_errors_are_io_errors() {
     struct Broken;

@@ -46,9 +46,8 @@
 //! ```
 
 use super::text::{
-    Fields, FrameNumbers, LineSource, Lines, RateError, ReadLines, TextError, TextErrorKind,
-    end_of_row, infinite, push_markers, rate_from_times, row_number, shorten, strip_bom, trim,
-    unwritable, writable_label,
+    DataRows, Lines, RateError, ReadLines, RowLayout, TextError, TextErrorKind, infinite,
+    rate_from_times, shorten, strip_bom, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -80,8 +79,9 @@ pub enum CsvMarkersError {
 }
 
 /// Reads a marker CSV file from a stream, in blocks of a few MiB, parsing rows as they arrive
-/// (the reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
-/// parser as [`parse`], with the same errors.
+/// (the reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The rows
+/// are parsed on the rayon pool (the current one, inside `ThreadPool::install`) while the next
+/// block is read; the result, errors included, is [`parse`]'s for the same bytes.
 ///
 /// ```
 /// use um2as_core::io::csv_markers::{self, ReadOptions};
@@ -214,8 +214,7 @@ pub fn parse(bytes: &[u8], options: &ReadOptions) -> Result<Trial, CsvMarkersErr
 }
 
 /// The one parser behind [`parse`] and [`read`].
-fn parse_lines(src: &mut impl LineSource, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
-    let capacity = src.remaining_hint() / 8;
+fn parse_lines(src: &mut impl DataRows, options: &ReadOptions) -> Result<Trial, CsvMarkersError> {
     let (_, head) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             1,
@@ -225,31 +224,19 @@ fn parse_lines(src: &mut impl LineSource, options: &ReadOptions) -> Result<Trial
         )
     })?;
     let (labels, unit) = header(head, options)?;
-    let markers = labels.len();
-    let fields = 2 + 3 * markers;
-    let mut positions = Vec::with_capacity(capacity);
-    let mut frames = FrameNumbers::default();
-    let (mut times, mut rows) = (Vec::new(), Vec::new());
-    while let Some((n, l)) = src.next_line()? {
-        if trim(l).is_empty() {
-            continue;
-        }
-        let mut f = Fields::new(l, b',', n);
-        frames.check(row_number(&mut f, fields)?, n, 1)?;
-        let t = row_number(&mut f, fields)?;
-        if options.rate_hz.is_none() {
-            times.push(t);
-            rows.push(n);
-        }
-        push_markers(&mut f, markers, fields, &mut positions)?;
-        end_of_row(&mut f, fields)?;
-    }
+    let rows = src.data_rows::<CsvMarkersError>(&RowLayout {
+        sep: b',',
+        markers: labels.len(),
+        frame_numbers: true,
+        keep_times: options.rate_hz.is_none(),
+        trailing_empty: false,
+    })?;
     let rate_hz = match options.rate_hz {
         Some(r) => r,
-        None => rate_from_times(&times).map_err(|e| rate_error(e, &rows))?,
+        None => rate_from_times(&rows.times).map_err(|e| rate_error(e, &rows.time_lines))?,
     };
-    Ok(Trial::new(labels, rate_hz, unit, positions)?
-        .with_first_frame(frames.first_frame()?.unwrap_or(1)))
+    Ok(Trial::new(labels, rate_hz, unit, rows.positions)?
+        .with_first_frame(rows.frames.first_frame()?.unwrap_or(1)))
 }
 
 /// A [`RateError`] at the line of its row (`rows[k]` is row `k`'s line), in field 2 (`time`).

@@ -24,9 +24,8 @@
 //!   numbers but takes time from the rate.
 
 use super::text::{
-    Fields, LineSource, Lines, ReadLines, TextError, TextErrorKind, end_of_row, infinite,
-    parse_number, push_markers, push_number, row_number, shorten, trim, unwritable,
-    write_marker_rows,
+    DataRows, LineSource, Lines, ReadLines, RowLayout, TextError, TextErrorKind, infinite,
+    parse_number, push_number, shorten, unwritable, write_marker_rows,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -50,8 +49,9 @@ pub enum TdcError {
 pub const MAGIC: &str = "UM2AS-TDC";
 
 /// Reads a TDC file from a stream, in blocks of a few MiB, parsing rows as they arrive (the
-/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
-/// parser as [`parse`], with the same errors.
+/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The rows
+/// are parsed on the rayon pool (the current one, inside `ThreadPool::install`) while the next
+/// block is read; the result, errors included, is [`parse`]'s for the same bytes.
 ///
 /// # Errors
 /// [`TdcError`] naming the line and field of the first problem, or [`TdcError::Io`] when
@@ -112,8 +112,7 @@ pub fn parse(bytes: &[u8]) -> Result<Trial, TdcError> {
 }
 
 /// The one parser behind [`parse`] and [`read`].
-fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
-    let capacity = src.remaining_hint() / 8;
+fn parse_lines(src: &mut impl DataRows) -> Result<Trial, TdcError> {
     let (n, first) = src.next_line()?.ok_or_else(|| {
         TextError::at(
             1,
@@ -177,20 +176,14 @@ fn parse_lines(src: &mut impl LineSource) -> Result<Trial, TdcError> {
         )
     })?;
     let labels = header_labels(text(head, n)?, n)?;
-    let fields = 2 + 3 * labels.len();
-    let markers = labels.len();
-    let mut positions = Vec::with_capacity(capacity);
-    while let Some((n, l)) = src.next_line()? {
-        if trim(l).is_empty() {
-            continue;
-        }
-        let mut f = Fields::new(l, b'\t', n);
-        row_number(&mut f, fields)?; // frame and time: numbers, unused (the rate gives times)
-        row_number(&mut f, fields)?;
-        push_markers(&mut f, markers, fields, &mut positions)?;
-        end_of_row(&mut f, fields)?;
-    }
-    Ok(Trial::new(labels, rate_hz, unit, positions)?.with_first_frame(first_frame))
+    let rows = src.data_rows::<TdcError>(&RowLayout {
+        sep: b'\t',
+        markers: labels.len(),
+        frame_numbers: false, // frame and time: numbers, unused (the rate gives times)
+        keep_times: false,
+        trailing_empty: false,
+    })?;
+    Ok(Trial::new(labels, rate_hz, unit, rows.positions)?.with_first_frame(first_frame))
 }
 
 fn header_labels(head: &str, n: usize) -> Result<Vec<String>, TextError> {

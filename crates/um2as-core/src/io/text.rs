@@ -2,9 +2,11 @@
 //! number parsing, and shortest round-trip number formatting.
 
 mod lines;
+mod rows;
 mod timing;
 
 pub use lines::{LineSource, Lines, ReadLines};
+pub(crate) use rows::{DataRows, RowLayout};
 pub(crate) use timing::{FrameNumbers, as_whole, frame_index, frame_u32};
 pub use timing::{RateError, exact_degrees, rate_from_times};
 
@@ -309,64 +311,6 @@ impl<'a> Fields<'a> {
         let found = shorten(&String::from_utf8_lossy(trim(&s[..end])));
         TextError::at_field(self.line, self.field, TextErrorKind::NotANumber { found })
     }
-}
-
-/// The next field of a data row as a number; past the row's last field, a
-/// [`TextErrorKind::FieldCount`] error at its line (the row should have `expected` fields).
-#[inline]
-pub(crate) fn row_number(f: &mut Fields<'_>, expected: usize) -> Result<f64, TextError> {
-    match f.next_number() {
-        Some(v) => v,
-        None => Err(TextError::at(
-            f.line(),
-            TextErrorKind::FieldCount {
-                expected,
-                found: f.field(),
-            },
-        )),
-    }
-}
-
-/// Parses `markers` × (x, y, z) from a data row's next fields into `positions`, a marker with
-/// any coordinate missing as missing in all three (the [`crate::trial::Trial`] convention).
-/// The marker layout that TDC, TRC and marker CSV share.
-#[inline]
-pub(crate) fn push_markers(
-    f: &mut Fields<'_>,
-    markers: usize,
-    expected: usize,
-    positions: &mut Vec<f64>,
-) -> Result<(), TextError> {
-    for _ in 0..markers {
-        let p = [
-            row_number(f, expected)?,
-            row_number(f, expected)?,
-            row_number(f, expected)?,
-        ];
-        if p.iter().any(|v| v.is_nan()) {
-            positions.extend_from_slice(&[f64::NAN; 3]);
-        } else {
-            positions.extend_from_slice(&p);
-        }
-    }
-    Ok(())
-}
-
-/// Checks that a data row has no field left; otherwise a [`TextErrorKind::FieldCount`] error
-/// at its line with the row's number of fields.
-#[inline]
-pub(crate) fn end_of_row(f: &mut Fields<'_>, expected: usize) -> Result<(), TextError> {
-    if f.next_field().is_none() {
-        return Ok(());
-    }
-    while f.next_field().is_some() {}
-    Err(TextError::at(
-        f.line(),
-        TextErrorKind::FieldCount {
-            expected,
-            found: f.field(),
-        },
-    ))
 }
 
 /// Appends a time in seconds: the shortest decimal, or nothing when the time is too large for

@@ -54,9 +54,8 @@
 //! ```
 
 use super::text::{
-    Fields, FrameNumbers, LineSource, Lines, ReadLines, TextError, TextErrorKind, as_whole,
-    infinite, parse_number, push_markers, push_number, push_uint, row_number, shorten, strip_bom,
-    trim, unwritable, writable_label,
+    DataRows, LineSource, Lines, ReadLines, RowLayout, TextError, TextErrorKind, as_whole,
+    infinite, parse_number, push_number, push_uint, shorten, strip_bom, unwritable, writable_label,
 };
 use crate::trial::{Trial, TrialError};
 use crate::units::LengthUnit;
@@ -136,8 +135,9 @@ pub const HEADER_KEYS: [&str; 8] = [
 ];
 
 /// Reads a TRC file from a stream, in blocks of a few MiB, parsing rows as they arrive (the
-/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The same
-/// parser as [`parse`], with the same errors.
+/// reader is never held whole: give it a file, no [`std::io::BufReader`] needed). The rows
+/// are parsed on the rayon pool (the current one, inside `ThreadPool::install`) while the next
+/// block is read; the result, errors included, is [`parse`]'s for the same bytes.
 ///
 /// # Errors
 /// [`TrcError`] naming the line and field of the first problem, or [`TrcError::Io`] when
@@ -330,8 +330,7 @@ pub fn parse(bytes: &[u8]) -> Result<TrcFile, TrcError> {
 }
 
 /// The one parser behind [`parse`] and [`read`].
-fn parse_lines(src: &mut impl LineSource) -> Result<TrcFile, TrcError> {
-    let capacity = src.remaining_hint() / 8;
+fn parse_lines(src: &mut impl DataRows) -> Result<TrcFile, TrcError> {
     let first = next_line(src, 1, "'PathFileType' on line 1")?;
     if first.split_whitespace().next() != Some("PathFileType") {
         return Err(TextError::at(
@@ -354,30 +353,14 @@ fn parse_lines(src: &mut impl LineSource) -> Result<TrcFile, TrcError> {
     let markers = labels.len();
     coordinate_names(next_line(src, 5, "'X1 Y1 Z1 …' on line 5")?, 5, markers)?;
 
-    let fields = 2 + 3 * markers;
-    let mut positions = Vec::with_capacity(capacity);
-    let mut frames = FrameNumbers::default();
-    let mut rows = 0;
-    while let Some((n, l)) = src.next_line()? {
-        if trim(l).is_empty() {
-            continue;
-        }
-        let mut f = Fields::new(l, b'\t', n);
-        frames.check(row_number(&mut f, fields)?, n, 1)?;
-        row_number(&mut f, fields)?; // time: a number, unused (the rate gives times)
-        push_markers(&mut f, markers, fields, &mut positions)?;
-        if let Some(last) = f.last_filled() {
-            return Err(TextError::at(
-                n,
-                TextErrorKind::FieldCount {
-                    expected: fields,
-                    found: last,
-                },
-            )
-            .into());
-        }
-        rows += 1;
-    }
+    let data = src.data_rows::<TrcError>(&RowLayout {
+        sep: b'\t',
+        markers,
+        frame_numbers: true,
+        keep_times: false, // time: a number, unused (the rate gives times)
+        trailing_empty: true,
+    })?;
+    let rows = data.count;
     let mut warnings = Vec::new();
     if head.num_frames != rows as u64 {
         warnings.push(TrcWarning::NumFrames {
@@ -385,8 +368,8 @@ fn parse_lines(src: &mut impl LineSource) -> Result<TrcFile, TrcError> {
             rows,
         });
     }
-    let trial = Trial::new(labels, head.rate_hz, head.unit, positions)?
-        .with_first_frame(frames.first_frame()?.or(head.orig_start).unwrap_or(1));
+    let trial = Trial::new(labels, head.rate_hz, head.unit, data.positions)?
+        .with_first_frame(data.frames.first_frame()?.or(head.orig_start).unwrap_or(1));
     Ok(TrcFile {
         trial,
         file_name,

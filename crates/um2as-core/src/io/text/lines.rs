@@ -13,12 +13,6 @@ pub trait LineSource {
     /// # Errors
     /// The reader's I/O errors ([`ReadLines`]; [`Lines`] never fails).
     fn next_line(&mut self) -> std::io::Result<Option<(usize, &[u8])>>;
-
-    /// The number of bytes still to come, when known (bytes in memory), else 0: a hint for
-    /// sizing the parsed data, never a promise.
-    fn remaining_hint(&self) -> usize {
-        0
-    }
 }
 
 /// The lines of bytes in memory: an iterator of `(line number, line)`, and a [`LineSource`].
@@ -43,6 +37,14 @@ impl<'a> Lines<'a> {
             rest: bytes,
             line: 0,
         }
+    }
+}
+
+impl<'a> Lines<'a> {
+    /// The bytes after the lines returned so far, and the number of the last line returned
+    /// (0 before the first): where a reader of data rows takes over from the header's lines.
+    pub(crate) fn rest(&self) -> (&'a [u8], usize) {
+        (self.rest, self.line)
     }
 }
 
@@ -74,10 +76,6 @@ impl LineSource for Lines<'_> {
     #[inline]
     fn next_line(&mut self) -> std::io::Result<Option<(usize, &[u8])>> {
         Ok(self.next())
-    }
-
-    fn remaining_hint(&self) -> usize {
-        self.rest.len()
     }
 }
 
@@ -175,6 +173,17 @@ impl<R: Read> ReadLines<R> {
         }
     }
 
+    /// Hands what is left to a reader of data rows ([`super::rows`]): the bytes held after the
+    /// lines returned so far, the reader (positioned after them), the number of the last line
+    /// returned, and whether the reader has reported its end. The lines are left empty.
+    pub(crate) fn take_rest(&mut self) -> (Vec<u8>, &mut R, usize, bool) {
+        let mut held = std::mem::take(&mut self.buf);
+        held.truncate(self.end);
+        held.drain(..self.start);
+        (self.start, self.end, self.scanned) = (0, 0, 0);
+        (held, &mut self.reader, self.line, self.eof)
+    }
+
     /// Skips a leading byte-order mark, once three bytes (or the whole input) are held.
     fn skip_leading_bom(&mut self) -> std::io::Result<()> {
         while self.end - self.start < 3 && !self.eof {
@@ -222,7 +231,7 @@ impl<R: Read> LineSource for ReadLines<R> {
 /// The index of the first `\n` in `s`, eight bytes at a time (a line of a marker file is a
 /// kilobyte or more: scanning bytewise took a tenth of the parse).
 #[inline]
-fn find_newline(s: &[u8]) -> Option<usize> {
+pub(super) fn find_newline(s: &[u8]) -> Option<usize> {
     const ONES: u64 = u64::from_ne_bytes([1; 8]);
     const HIGH: u64 = u64::from_ne_bytes([0x80; 8]);
     const NEWLINES: u64 = u64::from_ne_bytes([b'\n'; 8]);

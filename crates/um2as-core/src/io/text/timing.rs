@@ -176,6 +176,12 @@ impl FrameNumbers {
         Ok(())
     }
 
+    /// Counts `rows` further rows as checked (rows a block of the file checked on its own,
+    /// after its first: [`super::rows`]).
+    pub(crate) fn skip(&mut self, rows: u64) {
+        self.rows += rows;
+    }
+
     /// The first row's frame number and line, once a row was checked.
     pub(crate) fn first(&self) -> Option<(u64, usize)> {
         self.first
