@@ -125,8 +125,8 @@ $mem_mb MiB of positions in memory, $file_mb MiB as marker CSV. The analysis row
 measured on $FRAMES frames of the thesis model (22 markers, 8 joints: the issue's configuration
 for its target; \`demo::gait_motion_for\`, \`skeleton::thesis\`).
 
-In-memory figures come from \`cargo bench -p um2as-app --bench cli_pipeline\` (median of 3 runs;
-calibration: median of 101), single thread unless the row says otherwise. Reference figures are the issue's, measured on this
+In-memory figures come from \`cargo bench -p um2as-app --bench cli_pipeline\` (median of 3 runs
+after one untimed warm-up run; calibration: median of 101), single thread unless the row says otherwise. Reference figures are the issue's, measured on this
 machine class; "ratio" is um2as ÷ reference (higher is better; for times, reference ÷ um2as).
 A "fresh table" run allocates the angle table and the system maps its pages in as the analysis
 first writes them (on 1 M frames of the thesis model, 192 MB: a quarter of the time or more on this VM, whose host takes back freed memory); a

@@ -72,10 +72,16 @@ fn options() -> Options {
     o
 }
 
-/// The median time of `runs` calls. Each result is dropped after its time is taken (as
-/// criterion's `iter_with_large_drop` does): freeing a big result is the caller's cost, not
-/// the call's.
+/// The median time of `runs` calls, after one untimed warm-up call (as criterion warms up).
+/// Each result is dropped after its time is taken (as criterion's `iter_with_large_drop`
+/// does): freeing a big result is the caller's cost, not the call's.
+///
+/// The warm-up matters on a VM whose host takes back the memory a guest frees: the first
+/// call after another step freed gigabytes had its output pages backed again by the host
+/// (on 1 M frames, the first format parsed measured 180–210 MB/s where the next ones, the
+/// same parser, measured 290–390).
 fn median<T>(runs: usize, mut f: impl FnMut() -> T) -> Duration {
+    drop(black_box(f()));
     let mut times: Vec<Duration> = (0..runs)
         .map(|_| {
             let t = Instant::now();
