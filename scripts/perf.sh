@@ -59,6 +59,7 @@ csv_read=$(value csv_read "$B")
 trc=$(value trc_parse "$B")
 c3d=$(value c3d_read "$B")
 write=$(value angles_csv_write "$B")
+write_par=$(value angles_csv_write_parallel "$B")
 angle_mb=$(value angles_csv_bytes "$B")
 tri=$(value triangulation "$B")
 tri_re=$(value triangulation_reused "$B")
@@ -106,7 +107,7 @@ file_mb=$(f "%.0f" "$trial_bytes / 1048576")
 rss_ratio=$(f "%.2f" "$rss_kb * 1024 / $trial_mem")
 est_parse=$(f "%.2f" "$trial_bytes / 1e6 / $csv_read")
 est_analysis=$(f "%.2f" "$FRAMES * $joints / 1e6 / $analysis_par_wb")
-est_write=$(f "%.2f" "$angle_mb / $write")
+est_write=$(f "%.2f" "$angle_mb / $write_par")
 est_rest=$(f "%.2f" "$wall - $est_parse - $est_analysis - $est_write")
 
 mkdir -p docs
@@ -150,7 +151,8 @@ re-analysing a trial or a batch going trial after trial can.
 | the same streamed, rows parsed on all $cores cores while the next block is read (\`csv_markers::read\`, as the command line reads) | $(f "%.0f" "$csv_read") MB/s | | | | |
 | TRC parse | $(f "%.0f" "$trc") MB/s | ≥ 300 | $(ok "$trc >= 300") | | |
 | C3D read (\`io::c3d::parse\`) | $(f "%.1f" "$c3d") M marker-frames/s | ≥ 20 | $(ok "$c3d >= 20") | ezc3d 1.3 M | $(f "%.1f" "$c3d / 1.3") |
-| angle CSV write (\`io::angles_csv::write\`) | $(f "%.0f" "$write") MB/s | ≥ 200 | $(ok "$write >= 200") | | |
+| angle CSV write, one thread (\`io::angles_csv::write\` in a one-thread pool) | $(f "%.0f" "$write") MB/s | ≥ 200 | $(ok "$write >= 200") | | |
+| the same, rows formatted on all $cores cores while the previous ones are written (as the command line writes) | $(f "%.0f" "$write_par") MB/s | | | | |
 | 2-camera triangulation (\`reconstruct::reconstruct\`) | $(f "%.2f" "$tri") M marker-frames/s | ≥ 30 | $(ok "$tri >= 30") | numpy 7 M | $(f "%.2f" "$tri / 7") |
 | the same into a reused output (\`reconstruct::reconstruct_into\`) | $(f "%.2f" "$tri_re") M marker-frames/s | ≥ 30 | $(ok "$tri_re >= 30") | numpy 7 M | $(f "%.2f" "$tri_re / 7") |
 | 8-camera calibration, 27 points each (\`dlt::calibrate\`) | $(f "%.3f" "$calib") ms | < 1 ms | $(ok "$calib < 1") | | |
@@ -180,7 +182,7 @@ $references
 |---|---:|
 | read and parse the marker CSV ($file_mb MiB at $(f "%.0f" "$csv_read") MB/s, \`csv_markers::read\` from memory, all cores) | $est_parse |
 | analysis ($FRAMES × $joints joint-frames, \`analyse_parallel\` as the command runs it) | $est_analysis |
-| write the angle CSV ($(f "%.0f" "$angle_mb") MB) | $est_write |
+| write the angle CSV ($(f "%.0f" "$angle_mb") MB at $(f "%.0f" "$write_par") MB/s, all cores) | $est_write |
 | the rest: wall time minus the above (reading the file, page faults, fsync, rename; negative when the bench ran on a busier machine than the whole process) | $est_rest |
 
 Peak memory is reached during the analysis: the marker CSV reader streams the file in blocks

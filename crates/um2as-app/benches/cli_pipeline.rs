@@ -173,15 +173,34 @@ fn analysis(trial: &Trial, runs: usize) {
     let mut out = Vec::new();
     angles_csv::write(&table, 1, &mut out).expect("writing to memory");
     let capacity = out.len();
-    let d = median(runs, || {
-        out.clear();
-        angles_csv::write(&table, 1, &mut out).expect("writing to memory");
+    // One thread: the writer formats and writes on the calling thread, in turn.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let d = one.install(|| {
+        median(runs, || {
+            out.clear();
+            angles_csv::write(&table, 1, &mut out).expect("writing to memory");
+        })
     });
     report(
         "angles_csv_write",
         capacity as f64 / d.as_secs_f64() / 1e6,
         "MB/s",
-        "angle CSV write (angles_csv::write)",
+        "angle CSV write, 1 thread (angles_csv::write)",
+    );
+    // All cores, as the command line writes: blocks formatted on the pool while the previous
+    // ones are written.
+    let d = median(runs, || {
+        out.clear();
+        angles_csv::write(&table, 1, &mut out).expect("writing to memory");
+    });
+    report(
+        "angles_csv_write_parallel",
+        capacity as f64 / d.as_secs_f64() / 1e6,
+        "MB/s",
+        "angle CSV write, all cores (angles_csv::write)",
     );
     report(
         "angles_csv_bytes",

@@ -189,6 +189,72 @@ fn mot_round_trips_storage_and_angle_table() {
     );
 }
 
+/// Issue 6 (pipelined writing): the angle writers format blocks of 1024 rows on the rayon pool
+/// while the previous blocks are written. A table of many blocks, on a 4-thread pool, reads
+/// back row for row from each of the three formats.
+#[test]
+fn issue_6_tables_of_many_blocks_write_their_rows_in_order() {
+    let frames = 10_000;
+    let angles: Vec<f64> = (0..frames * 6)
+        .map(|k| {
+            if k % 97 == 5 {
+                f64::NAN
+            } else {
+                (k as f64 * 0.01).to_radians()
+            }
+        })
+        .collect();
+    let flags: Vec<Flags> = angles
+        .chunks(3)
+        .map(|a| {
+            if a[0].is_nan() {
+                Flags::MISSING_MARKER
+            } else {
+                Flags::NONE
+            }
+        })
+        .collect();
+    let t = AngleTable::from_parts(vec![column("hip"), column("knee")], 3, 120.0, angles, flags);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .expect("a pool");
+    let (csv, storage, thesis) = pool.install(|| {
+        let mut csv = Vec::new();
+        angles_csv::write(&t, 1, &mut csv).unwrap();
+        let mut storage = Vec::new();
+        mot::write(&t, "trial", &mut storage).unwrap();
+        let mut thesis = Vec::new();
+        um2as_core::io::angle_file::write(
+            &t,
+            um2as_core::io::angle_file::Precision::Full,
+            &mut thesis,
+        )
+        .unwrap();
+        (csv, storage, thesis)
+    });
+    let back = angles_csv::read(&csv[..], &ReadOptions::default()).unwrap();
+    assert_eq!(
+        (back.table.frames(), back.table.raw_flags()),
+        (frames, t.raw_flags())
+    );
+    assert_angles(&t, &back.table);
+    let back = mot::read(&storage[..])
+        .unwrap()
+        .to_angle_table(None)
+        .unwrap();
+    assert_eq!((back.frames(), back.start_frame), (frames, 3));
+    assert_angles(&t, &back);
+    let back = um2as_core::io::angle_file::parse(&thesis).unwrap();
+    assert_eq!(back.frames(), frames);
+    for (x, d) in t.raw_angles().iter().zip(&back.degrees) {
+        assert!(
+            x.to_degrees().to_bits() == d.to_bits() || (x.is_nan() && d.is_nan()),
+            "{x} {d}"
+        );
+    }
+}
+
 fn csv_err(text: &str) -> TextError {
     match angles_csv::parse(text.as_bytes(), &ReadOptions::default()).unwrap_err() {
         AnglesCsvError::Text(e) => e,

@@ -180,6 +180,35 @@ fn errors_past_many_blocks_keep_their_line_and_field() {
     }
 }
 
+/// Issue 6 (pipelined writing): the marker writers format blocks of 1024 frames on the rayon
+/// pool while the previous blocks are written; a trial of many blocks, written on a 4-thread
+/// pool, reads back to the last bit from each format.
+#[test]
+fn issue_6_trials_of_many_blocks_write_their_frames_in_order() {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .expect("a pool");
+    // The sample with each marker that misses a coordinate missing in all three, as the
+    // readers give it back.
+    let s = sample(20_000);
+    let mut xyz = s.positions().to_vec();
+    for p in xyz.chunks_mut(3) {
+        if p.iter().any(|v| v.is_nan()) {
+            p.fill(f64::NAN);
+        }
+    }
+    let t = Trial::new(s.labels().to_vec(), s.rate_hz(), s.unit(), xyz)
+        .unwrap()
+        .with_first_frame(s.first_frame());
+    let [tdc_file, csv_file, trc_file] = pool.install(|| files(&t));
+    let want = outcome(Ok::<_, ()>(t));
+    assert_eq!(outcome(tdc::parse(&tdc_file)), want);
+    let options = ReadOptions::default();
+    assert_eq!(outcome(csv_markers::parse(&csv_file, &options)), want);
+    assert_eq!(outcome(trc::parse(&trc_file).map(|f| f.trial)), want);
+}
+
 /// Issue 6 (parallel reading): the rows of a stream are parsed in blocks on the rayon pool;
 /// with two errors far apart in a file of many blocks, the first is the one reported, at its
 /// line, as `parse` reports it — a frame number off by one, or a field that is not a number.

@@ -12,7 +12,9 @@
 //! text that reads back to the same `f64` ([`Precision::Full`]). A rotation that was not
 //! computed, or a frame where the joint could not be computed, is `NaN`.
 
-use super::text::{TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim};
+use super::text::{
+    TextError, TextErrorKind, lines, parse_number, push_number, shorten, trim, write_rows,
+};
 use crate::angle_table::AngleTable;
 use std::io::{Read, Write};
 
@@ -88,25 +90,26 @@ pub fn write(table: &AngleTable, precision: Precision, mut out: impl Write) -> s
         .collect();
     buf.extend_from_slice(rot.join("\t").as_bytes());
     buf.push(b'\n');
-    for a in table.raw_angles().chunks(3 * table.columns.len().max(1)) {
-        for (n, v) in a.iter().enumerate() {
-            if n > 0 {
-                buf.push(b'\t');
+    out.write_all(&buf)?;
+    let values = 3 * table.columns.len();
+    let rows = table.raw_angles().len().checked_div(values).unwrap_or(0);
+    write_rows(rows, 1024, &mut out, |buf, rows| {
+        for a in table.raw_angles()[values * rows.start..values * rows.end].chunks(values) {
+            for (n, v) in a.iter().enumerate() {
+                if n > 0 {
+                    buf.push(b'\t');
+                }
+                let d = v.to_degrees();
+                match precision {
+                    Precision::Full => push_number(buf, d),
+                    Precision::Thesis if d.is_nan() => buf.extend_from_slice(b"NaN"),
+                    Precision::Thesis => buf.extend_from_slice(format!("{d:.3}").as_bytes()),
+                }
             }
-            let d = v.to_degrees();
-            match precision {
-                Precision::Full => push_number(&mut buf, d),
-                Precision::Thesis if d.is_nan() => buf.extend_from_slice(b"NaN"),
-                Precision::Thesis => buf.extend_from_slice(format!("{d:.3}").as_bytes()),
-            }
+            buf.push(b'\n');
         }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+        Ok(())
+    })
 }
 
 /// Reads an angle file.

@@ -61,7 +61,7 @@ use super::csv_markers::rate_error;
 use super::text::{
     Fields, FrameNumbers, TextError, TextErrorKind, exact_degrees, frame_index, frame_u32,
     infinite, lines, push_number, push_time, push_uint, rate_from_times, shorten, strip_bom, trim,
-    unwritable, writable_label,
+    unwritable, writable_label, write_rows,
 };
 use crate::angle_table::{AngleColumn, AngleTable, Flags};
 use crate::dofs::Dofs;
@@ -140,28 +140,27 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
         buf.extend_from_slice(format!(",{}_flags", c.id).as_bytes());
     }
     buf.push(b'\n');
+    out.write_all(&buf)?;
     let texts = flag_texts();
     let joints = table.columns.len();
     let first = u64::from(first_frame) + table.start_frame as u64;
-    for row in 0..table.frames() {
-        push_uint(&mut buf, first + row as u64);
-        buf.push(b',');
-        push_time(&mut buf, table.time(row));
-        for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
+    write_rows(table.frames(), 1024, &mut out, |buf, rows| {
+        for row in rows {
+            push_uint(buf, first + row as u64);
             buf.push(b',');
-            push_degrees(&mut buf, *a)?;
+            push_time(buf, table.time(row));
+            for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
+                buf.push(b',');
+                push_degrees(buf, *a)?;
+            }
+            for f in &table.raw_flags()[joints * row..joints * (row + 1)] {
+                buf.push(b',');
+                buf.extend_from_slice(texts[usize::from(f.0)].as_bytes());
+            }
+            buf.push(b'\n');
         }
-        for f in &table.raw_flags()[joints * row..joints * (row + 1)] {
-            buf.push(b',');
-            buf.extend_from_slice(texts[usize::from(f.0)].as_bytes());
-        }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+        Ok(())
+    })
 }
 
 /// Reads an angles CSV file.

@@ -57,6 +57,7 @@ use super::angles_csv::{ROTATIONS, columns_from_ids, push_degrees};
 use super::text::{
     Fields, RateError, TextError, TextErrorKind, as_whole, frame_index, lines, parse_number,
     push_number, push_uint, rate_from_times, shorten, strip_bom, trim, unwritable, writable_label,
+    write_rows,
 };
 use crate::angle_table::{AngleTable, Flags};
 use std::io::{Read, Write};
@@ -247,24 +248,23 @@ pub fn write(table: &AngleTable, name: &str, mut out: impl Write) -> std::io::Re
         }
     }
     buf.push(b'\n');
-    for row in 0..table.frames() {
-        let t = table.time(row);
-        push_number(&mut buf, if t.is_finite() { t } else { f64::NAN });
-        for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
-            buf.push(b'\t');
-            if a.is_nan() {
-                buf.extend_from_slice(b"NaN");
-            } else {
-                push_degrees(&mut buf, *a)?;
+    out.write_all(&buf)?;
+    write_rows(table.frames(), 1024, &mut out, |buf, rows| {
+        for row in rows {
+            let t = table.time(row);
+            push_number(buf, if t.is_finite() { t } else { f64::NAN });
+            for a in &table.raw_angles()[3 * joints * row..3 * joints * (row + 1)] {
+                buf.push(b'\t');
+                if a.is_nan() {
+                    buf.extend_from_slice(b"NaN");
+                } else {
+                    push_degrees(buf, *a)?;
+                }
             }
+            buf.push(b'\n');
         }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+        Ok(())
+    })
 }
 
 /// Reads a storage file.

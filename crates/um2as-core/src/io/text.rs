@@ -2,10 +2,12 @@
 //! number parsing, and shortest round-trip number formatting.
 
 mod lines;
+mod row_writer;
 mod rows;
 mod timing;
 
 pub use lines::{LineSource, Lines, ReadLines};
+pub(crate) use row_writer::write_rows;
 pub(crate) use rows::{DataRows, RowLayout};
 pub(crate) use timing::{FrameNumbers, as_whole, frame_index, frame_u32};
 pub use timing::{RateError, exact_degrees, rate_from_times};
@@ -351,34 +353,34 @@ pub(crate) fn infinite(what: &str) -> std::io::Error {
 }
 
 /// Writes a trial's rows after a header already in `buf`: frame number, time, then every
-/// coordinate (a missing one as `missing`: empty, or TDC's `NaN`), separated by `sep`, flushed
-/// in 64 KiB chunks. The row layout that TDC, TRC and marker CSV share.
+/// coordinate (a missing one as `missing`: empty, or TDC's `NaN`), separated by `sep`,
+/// formatted on the rayon pool in blocks ([`write_rows`]). The row layout that TDC, TRC and
+/// marker CSV share.
 pub(crate) fn write_marker_rows(
     trial: &crate::trial::Trial,
     sep: u8,
     missing: &[u8],
-    mut buf: Vec<u8>,
+    buf: Vec<u8>,
     mut out: impl std::io::Write,
 ) -> std::io::Result<()> {
-    for f in 0..trial.frames() {
-        push_uint(&mut buf, u64::from(trial.first_frame()) + f as u64);
-        buf.push(sep);
-        push_time(&mut buf, trial.time(f));
-        for v in trial.frame(f) {
+    out.write_all(&buf)?;
+    write_rows(trial.frames(), 1024, &mut out, |buf, frames| {
+        for f in frames {
+            push_uint(buf, u64::from(trial.first_frame()) + f as u64);
             buf.push(sep);
-            if v.is_nan() {
-                buf.extend_from_slice(missing);
-            } else {
-                push_number(&mut buf, *v);
+            push_time(buf, trial.time(f));
+            for v in trial.frame(f) {
+                buf.push(sep);
+                if v.is_nan() {
+                    buf.extend_from_slice(missing);
+                } else {
+                    push_number(buf, *v);
+                }
             }
+            buf.push(b'\n');
         }
-        buf.push(b'\n');
-        if buf.len() > 1 << 16 {
-            out.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    out.write_all(&buf)
+        Ok(())
+    })
 }
 
 #[cfg(test)]

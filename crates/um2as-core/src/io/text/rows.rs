@@ -3,7 +3,8 @@
 //!
 //! Bytes in memory are one block, parsed on the calling thread. A stream is read in rounds of
 //! a few MiB; each round is cut into blocks of [`PIECE`] bytes that are parsed on the rayon
-//! pool while the next round is read. The merge makes the result the sequential parser's to
+//! pool while the next round is read (in a one-thread pool: all on the calling thread, in
+//! turn). The merge makes the result the sequential parser's to
 //! the bit, errors included:
 //!
 //! * a block numbers its lines from 1 and the merge adds the lines before it;
@@ -252,6 +253,8 @@ where
     }
     let mut next = Vec::new();
     let mut spare = Vec::new();
+    // In a one-thread pool, everything on the calling thread, in turn.
+    let one_thread = rayon::current_num_threads() == 1;
     // The previous round's blocks, merged while the pool parses the current round.
     let mut parsed: Vec<Block> = Vec::new();
     let merge = |rows: &mut Rows, blocks: Vec<Block>, spare: &mut Vec<Vec<f64>>| {
@@ -286,13 +289,25 @@ where
             .collect();
         let mut blocks = Vec::new();
         let mut merged = Ok(());
-        rayon::in_place_scope(|s| {
-            s.spawn(|_| blocks = parse_blocks(pieces, buffers, layout));
+        if one_thread {
+            merge(&mut rows, std::mem::take(&mut parsed), &mut spare)?;
+            blocks = pieces
+                .into_iter()
+                .zip(buffers)
+                .map(|(p, positions)| Block::parse(p, layout, positions))
+                .collect();
             if matches!(state, Ok(false)) {
                 state = fill(reader, &mut next, &mut next_end);
             }
-            merged = merge(&mut rows, std::mem::take(&mut parsed), &mut spare);
-        });
+        } else {
+            rayon::in_place_scope(|s| {
+                s.spawn(|_| blocks = parse_blocks(pieces, buffers, layout));
+                if matches!(state, Ok(false)) {
+                    state = fill(reader, &mut next, &mut next_end);
+                }
+                merged = merge(&mut rows, std::mem::take(&mut parsed), &mut spare);
+            });
+        }
         merged?;
         parsed = blocks;
         std::mem::swap(&mut cur, &mut next);

@@ -112,8 +112,21 @@ fn rows_text(layout: &RowLayout, rows: usize) -> Vec<u8> {
     s.into_bytes()
 }
 
+/// A one-thread pool (everything on the calling thread) and a four-thread one.
+fn pools() -> &'static [rayon::ThreadPool; 2] {
+    static POOLS: std::sync::OnceLock<[rayon::ThreadPool; 2]> = std::sync::OnceLock::new();
+    POOLS.get_or_init(|| {
+        [1, 4].map(|n| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .expect("a pool")
+        })
+    })
+}
+
 /// The rows after a 3-line header, in one block, and streamed in `piece`-byte blocks and
-/// `round`-byte rounds on a 4-thread pool.
+/// `round`-byte rounds, on a one-thread and on a four-thread pool (which must agree).
 fn both(
     bytes: &[u8],
     layout: &RowLayout,
@@ -127,30 +140,28 @@ fn both(
             .map(|()| rows);
         summary(r.map_err(Error::from))
     };
-    static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
-    let pool = POOL.get_or_init(|| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(4)
-            .build()
-            .expect("a pool")
-    });
-    let streamed = pool.install(|| {
-        let mut r = Trickle {
-            bytes,
-            step,
-            fail_at,
-            given: 0,
-        };
-        summary(read_rows(
-            &mut r,
-            Vec::new(),
-            false,
-            Rows::after(3),
-            layout,
-            piece,
-            round,
-        ))
-    });
+    let streamed = |pool: &rayon::ThreadPool| {
+        pool.install(|| {
+            let mut r = Trickle {
+                bytes,
+                step,
+                fail_at,
+                given: 0,
+            };
+            summary(read_rows(
+                &mut r,
+                Vec::new(),
+                false,
+                Rows::after(3),
+                layout,
+                piece,
+                round,
+            ))
+        })
+    };
+    let [one, four] = pools();
+    let (sequential, streamed) = (streamed(one), streamed(four));
+    assert_eq!(sequential, streamed, "one thread against four");
     (streamed, in_memory)
 }
 
