@@ -4,6 +4,8 @@
 mod lines;
 mod row_writer;
 mod rows;
+#[cfg(test)]
+mod test_pools;
 mod timing;
 
 pub use lines::{LineSource, Lines, ReadLines};

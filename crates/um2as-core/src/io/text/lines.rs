@@ -38,9 +38,7 @@ impl<'a> Lines<'a> {
             line: 0,
         }
     }
-}
 
-impl<'a> Lines<'a> {
     /// The bytes after the lines returned so far, and the number of the last line returned
     /// (0 before the first): where a reader of data rows takes over from the header's lines.
     pub(crate) fn rest(&self) -> (&'a [u8], usize) {

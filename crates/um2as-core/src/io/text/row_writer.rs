@@ -100,6 +100,7 @@ fn write_blocks(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::text::test_pools::pools;
 
     /// Row `r` as text: its number, a comma, its square.
     fn row_text(buf: &mut Vec<u8>, rows: Range<usize>) -> std::io::Result<()> {
@@ -107,19 +108,6 @@ mod tests {
             buf.extend_from_slice(format!("{r},{}\n", r * r).as_bytes());
         }
         Ok(())
-    }
-
-    /// A one-thread pool (everything on the calling thread) and a four-thread one.
-    fn pools() -> &'static [rayon::ThreadPool; 2] {
-        static POOLS: std::sync::OnceLock<[rayon::ThreadPool; 2]> = std::sync::OnceLock::new();
-        POOLS.get_or_init(|| {
-            [1, 4].map(|n| {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .expect("a pool")
-            })
-        })
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! tiny blocks and rounds, so that every boundary case turns up in small files.
 
 use super::*;
+use crate::io::text::test_pools::pools;
 use proptest::prelude::*;
 
 /// Either outcome of reading rows, as the formats' error enums hold it.
@@ -110,19 +111,6 @@ fn rows_text(layout: &RowLayout, rows: usize) -> Vec<u8> {
         });
     }
     s.into_bytes()
-}
-
-/// A one-thread pool (everything on the calling thread) and a four-thread one.
-fn pools() -> &'static [rayon::ThreadPool; 2] {
-    static POOLS: std::sync::OnceLock<[rayon::ThreadPool; 2]> = std::sync::OnceLock::new();
-    POOLS.get_or_init(|| {
-        [1, 4].map(|n| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .expect("a pool")
-        })
-    })
 }
 
 /// The rows after a 3-line header, in one block, and streamed in `piece`-byte blocks and
