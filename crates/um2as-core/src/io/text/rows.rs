@@ -254,7 +254,7 @@ where
     let mut next = Vec::new();
     let mut spare = Vec::new();
     // In a one-thread pool, everything on the calling thread, in turn.
-    let one_thread = rayon::current_num_threads() == 1;
+    let parallel = rayon::current_num_threads() > 1;
     // The previous round's blocks, merged while the pool parses the current round.
     let mut parsed: Vec<Block> = Vec::new();
     let merge = |rows: &mut Rows, blocks: Vec<Block>, spare: &mut Vec<Vec<f64>>| {
@@ -287,26 +287,23 @@ where
         let buffers: Vec<Vec<f64>> = (0..pieces.len())
             .map(|_| spare.pop().unwrap_or_default())
             .collect();
-        let mut blocks = Vec::new();
-        let mut merged = Ok(());
-        if one_thread {
-            merge(&mut rows, std::mem::take(&mut parsed), &mut spare)?;
-            blocks = pieces
-                .into_iter()
-                .zip(buffers)
-                .map(|(p, positions)| Block::parse(p, layout, positions))
-                .collect();
+        // While the blocks parse: read the next round, merge the previous one.
+        let mut read_and_merge = || {
             if matches!(state, Ok(false)) {
                 state = fill(reader, &mut next, &mut next_end);
             }
-        } else {
+            merge(&mut rows, std::mem::take(&mut parsed), &mut spare)
+        };
+        let mut blocks = Vec::new();
+        let mut merged = Ok(());
+        if parallel {
             rayon::in_place_scope(|s| {
-                s.spawn(|_| blocks = parse_blocks(pieces, buffers, layout));
-                if matches!(state, Ok(false)) {
-                    state = fill(reader, &mut next, &mut next_end);
-                }
-                merged = merge(&mut rows, std::mem::take(&mut parsed), &mut spare);
+                s.spawn(|_| blocks = parse_blocks(pieces, buffers, layout, true));
+                merged = read_and_merge();
             });
+        } else {
+            blocks = parse_blocks(pieces, buffers, layout, false);
+            merged = read_and_merge();
         }
         merged?;
         parsed = blocks;
@@ -333,13 +330,20 @@ fn cut(bytes: &[u8], piece: usize) -> Vec<&[u8]> {
     pieces
 }
 
-/// Parses blocks of whole lines on the rayon pool, in order, each into one of `buffers`.
-fn parse_blocks(pieces: Vec<&[u8]>, buffers: Vec<Vec<f64>>, layout: &RowLayout) -> Vec<Block> {
-    pieces
-        .into_par_iter()
-        .zip(buffers)
-        .map(|(p, positions)| Block::parse(p, layout, positions))
-        .collect()
+/// Parses blocks of whole lines in order, each into one of `buffers`: on the rayon pool, or
+/// (not `parallel`) on the calling thread.
+fn parse_blocks(
+    pieces: Vec<&[u8]>,
+    buffers: Vec<Vec<f64>>,
+    layout: &RowLayout,
+    parallel: bool,
+) -> Vec<Block> {
+    let parse = |(p, positions)| Block::parse(p, layout, positions);
+    if parallel {
+        pieces.into_par_iter().zip(buffers).map(parse).collect()
+    } else {
+        pieces.into_iter().zip(buffers).map(parse).collect()
+    }
 }
 
 /// The next field of a data row as a number; past the row's last field, a
