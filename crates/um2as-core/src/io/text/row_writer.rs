@@ -28,15 +28,8 @@ where
     F: Fn(&mut Vec<u8>, Range<usize>) -> std::io::Result<()> + Sync,
 {
     let piece = piece.max(1);
-    if rayon::current_num_threads() == 1 {
-        let mut buf = Vec::new();
-        for start in (0..rows).step_by(piece) {
-            buf.clear();
-            format(&mut buf, start..(start + piece).min(rows))?;
-            out.write_all(&buf)?;
-        }
-        return Ok(());
-    }
+    // In a one-thread pool, everything on the calling thread, in turn.
+    let parallel = rayon::current_num_threads() > 1;
     let round = piece * (PIECES_PER_THREAD * rayon::current_num_threads()).clamp(1, MAX_PIECES);
     let mut spare: Vec<Vec<u8>> = Vec::new();
     // The previous round's blocks, written while the pool formats the current round.
@@ -53,10 +46,15 @@ where
             .collect();
         let mut current = Vec::new();
         let mut written = Ok(());
-        rayon::in_place_scope(|s| {
-            s.spawn(|_| current = format_blocks(ranges, buffers, &format));
+        if parallel {
+            rayon::in_place_scope(|s| {
+                s.spawn(|_| current = format_blocks(ranges, buffers, &format, true));
+                written = write_blocks(out, std::mem::take(&mut formatted), &mut spare);
+            });
+        } else {
             written = write_blocks(out, std::mem::take(&mut formatted), &mut spare);
-        });
+            current = format_blocks(ranges, buffers, &format, false);
+        }
         written?;
         formatted = current;
         start = end;
@@ -64,23 +62,27 @@ where
     write_blocks(out, formatted, &mut spare)
 }
 
+/// Formats the blocks of rows in order, each into one of `buffers`: on the rayon pool, or (not
+/// `parallel`) on the calling thread.
 fn format_blocks<F>(
     ranges: Vec<Range<usize>>,
     buffers: Vec<Vec<u8>>,
     format: &F,
+    parallel: bool,
 ) -> Vec<std::io::Result<Vec<u8>>>
 where
     F: Fn(&mut Vec<u8>, Range<usize>) -> std::io::Result<()> + Sync,
 {
     use rayon::prelude::*;
-    ranges
-        .into_par_iter()
-        .zip(buffers)
-        .map(|(r, mut buf)| {
-            buf.clear();
-            format(&mut buf, r).map(|()| buf)
-        })
-        .collect()
+    let one = |(r, mut buf): (Range<usize>, Vec<u8>)| {
+        buf.clear();
+        format(&mut buf, r).map(|()| buf)
+    };
+    if parallel {
+        ranges.into_par_iter().zip(buffers).map(one).collect()
+    } else {
+        ranges.into_iter().zip(buffers).map(one).collect()
+    }
 }
 
 /// Writes the blocks in order, up to the first that failed; their buffers go to `spare`.
