@@ -70,7 +70,7 @@ pub enum AngleFileError {
 /// # Errors
 /// Only the writer's I/O errors.
 pub fn write(table: &AngleTable, precision: Precision, mut out: impl Write) -> std::io::Result<()> {
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     let titles: Vec<String> = table
         .columns
         .iter()

@@ -129,7 +129,7 @@ pub fn write(table: &AngleTable, first_frame: u32, mut out: impl Write) -> std::
     if let Some(c) = table.columns.iter().find(|c| !writable_label(&c.id, b',')) {
         return Err(unwritable("the joint id", &c.id));
     }
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     buf.extend_from_slice(b"frame,time");
     for c in &table.columns {
         for r in ROTATIONS {

@@ -273,7 +273,7 @@ pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
         return Err(infinite("coordinate"));
     }
     let unit = trial.unit().symbol();
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     buf.extend_from_slice(b"frame,time");
     for l in trial.labels() {
         for axis in ["x", "y", "z"] {
@@ -281,5 +281,5 @@ pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
         }
     }
     buf.push(b'\n');
-    super::text::write_marker_rows(trial, b',', b"", buf, out)
+    super::text::write_marker_rows(trial, b',', b"", &buf, out)
 }

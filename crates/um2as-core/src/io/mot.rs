@@ -235,7 +235,7 @@ pub fn write(table: &AngleTable, name: &str, mut out: impl Write) -> std::io::Re
         return Err(unwritable("the joint id", &c.id));
     }
     let joints = table.columns.len();
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     buf.extend_from_slice(name.as_bytes());
     buf.extend_from_slice(b"\nversion=1\nnRows=");
     push_uint(&mut buf, table.frames() as u64);

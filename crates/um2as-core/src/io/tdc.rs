@@ -236,7 +236,7 @@ pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
     if trial.positions().iter().any(|v| v.is_infinite()) {
         return Err(infinite("coordinate"));
     }
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     buf.extend_from_slice(format!("{MAGIC}\t1\nrate_hz\t").as_bytes());
     push_number(&mut buf, trial.rate_hz());
     buf.extend_from_slice(
@@ -251,5 +251,5 @@ pub fn write(trial: &Trial, out: impl Write) -> std::io::Result<()> {
         buf.extend_from_slice(format!("\t{l}.x\t{l}.y\t{l}.z").as_bytes());
     }
     buf.push(b'\n');
-    write_marker_rows(trial, b'\t', b"NaN", buf, out)
+    write_marker_rows(trial, b'\t', b"NaN", &buf, out)
 }

@@ -354,7 +354,7 @@ pub(crate) fn infinite(what: &str) -> std::io::Error {
     )
 }
 
-/// Writes a trial's rows after a header already in `buf`: frame number, time, then every
+/// Writes a format's `header`, then the trial's rows: frame number, time, then every
 /// coordinate (a missing one as `missing`: empty, or TDC's `NaN`), separated by `sep`,
 /// formatted on the rayon pool in blocks ([`write_rows`]). The row layout that TDC, TRC and
 /// marker CSV share.
@@ -362,10 +362,10 @@ pub(crate) fn write_marker_rows(
     trial: &crate::trial::Trial,
     sep: u8,
     missing: &[u8],
-    buf: Vec<u8>,
+    header: &[u8],
     mut out: impl std::io::Write,
 ) -> std::io::Result<()> {
-    out.write_all(&buf)?;
+    out.write_all(header)?;
     write_rows(trial.frames(), 1024, &mut out, |buf, frames| {
         for f in frames {
             push_uint(buf, u64::from(trial.first_frame()) + f as u64);

@@ -395,7 +395,7 @@ pub fn write(trial: &Trial, file_name: &str, out: impl Write) -> std::io::Result
         return Err(infinite("coordinate"));
     }
     let frames = trial.frames() as u64;
-    let mut buf = Vec::with_capacity(1 << 16);
+    let mut buf = Vec::new();
     buf.extend_from_slice(b"PathFileType\t4\t(X/Y/Z)\t");
     buf.extend_from_slice(file_name.as_bytes());
     buf.push(b'\n');
@@ -431,5 +431,5 @@ pub fn write(trial: &Trial, file_name: &str, out: impl Write) -> std::io::Result
         }
     }
     buf.extend_from_slice(b"\n\n");
-    super::text::write_marker_rows(trial, b'\t', b"", buf, out)
+    super::text::write_marker_rows(trial, b'\t', b"", &buf, out)
 }
